@@ -1,0 +1,6 @@
+"""mjx_tamp: TAMP demonstrations to learned push skills on MuJoCo / MJX."""
+
+from mjx_tamp.errors import MjxTampError
+
+__all__ = ["MjxTampError"]
+__version__ = "0.1.0"

@@ -1,0 +1,37 @@
+"""The `mjx-tamp` command line: one entry point, one module per sub-command.
+
+Each sub-command module defines `register(subparsers)`, which adds its parser and sets
+`func(args) -> int` (the exit code). Every command takes `--json`.
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import sys
+
+from mjx_tamp.errors import MjxTampError
+
+# Sub-command modules under mjx_tamp.cli, in the order `--help` lists them.
+COMMANDS = ("scene",)
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog="mjx-tamp", description=__doc__.splitlines()[0])
+    subparsers = parser.add_subparsers(dest="command", required=True)
+    for name in COMMANDS:
+        importlib.import_module(f"mjx_tamp.cli.{name}").register(subparsers)
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = build_parser().parse_args(argv)
+    try:
+        return int(args.func(args))
+    except MjxTampError as err:
+        print(f"mjx-tamp {args.command}: error: {err}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":
+    sys.exit(main())
