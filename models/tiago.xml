@@ -48,7 +48,8 @@
       <joint name="base_y" type="slide" axis="0 1 0" damping="50"/>
       <joint name="base_yaw" type="hinge" axis="0 0 1" damping="20"/>
       <inertial pos="-0.01 -0.002 0.131" mass="47.112" diaginertia="0.9 0.9 1.1"/>
-      <geom name="base_collision" type="capsule" fromto="0 0 0.14 0 0 0.16" size="0.27" rgba="1 1 1 1"/>
+      <geom name="base_collision" type="capsule" fromto="0 0 0.14 0 0 0.16" size="0.27" group="3"/>
+      <geom class="visual" type="cylinder" size="0.27 0.14" pos="0 0 0.15" rgba="1 1 1 1"/>
       <geom class="visual" type="box" size="0.09 0.1 0.275" pos="-0.062 0 0.5685" rgba="0.1 0.1 0.1 1"/>
       <geom class="visual" type="box" size="0.03 0.06 0.02" pos="0.2 0 0.29" rgba="1 0.49 0 1"/>
       <site name="base_frame" pos="0 0 0" size="0.01" group="3"/>
