@@ -1,0 +1,107 @@
+"""Fast Downward as a subprocess (the build shipped by the up-fast-downward package).
+
+`find_plan(domain_pddl, problem_pddl, timeout_s)` runs the translator and the search with a wall-clock
+limit (the processes are killed when it passes), so a call never outlasts its timeout by more than
+process start-up.
+"""
+
+from __future__ import annotations
+
+import importlib.util
+import os
+import subprocess
+import sys
+import tempfile
+import time
+from dataclasses import dataclass
+from functools import cache
+from pathlib import Path
+
+from mjx_tamp.errors import PlanningError
+
+# Weighted A* (w = 2) on the FF heuristic with action costs; FF supports derived predicates.
+DEFAULT_SEARCH = "eager_wastar([ff()], w=2)"
+SEARCH_UNSOLVABLE = (11, 12)  # Fast Downward exit codes: unsolvable (incomplete / complete search)
+
+
+@dataclass(frozen=True)
+class TaskPlanResult:
+    status: str  # "solved", "unsolvable", "timeout" or "error"
+    steps: tuple[tuple[str, tuple[str, ...]], ...] = ()
+    cost: int | None = None
+    time_s: float = 0.0
+    message: str = ""
+
+    @property
+    def solved(self) -> bool:
+        return self.status == "solved"
+
+
+@cache
+def downward_bin_dir() -> Path:
+    """The `bin` folder of the shipped build: the `downward` search binary and the translator."""
+    spec = importlib.util.find_spec("up_fast_downward")
+    if spec is None or not spec.submodule_search_locations:
+        raise PlanningError("Fast Downward not found: pip install up-fast-downward")
+    bin_dir = Path(spec.submodule_search_locations[0]) / "downward" / "builds" / "release" / "bin"
+    if not (bin_dir / "downward").exists():
+        raise PlanningError(f"the Fast Downward search binary is missing under {bin_dir}: reinstall up-fast-downward")
+    return bin_dir
+
+
+def find_plan(domain_pddl: str, problem_pddl: str, timeout_s: float, search: str = DEFAULT_SEARCH) -> TaskPlanResult:
+    """Plan with Fast Downward within `timeout_s` [s] of wall-clock time."""
+    start = time.perf_counter()
+    bin_dir = downward_bin_dir()
+    with tempfile.TemporaryDirectory(prefix="mjx_tamp_fd_") as tmp:
+        tmp_dir = Path(tmp)
+        (tmp_dir / "domain.pddl").write_text(domain_pddl)
+        (tmp_dir / "problem.pddl").write_text(problem_pddl)
+        env = dict(os.environ, PYTHONPATH=str(bin_dir))
+        translate = [sys.executable, "-m", "fast_downward.translate", "domain.pddl", "problem.pddl", "--sas-file", "task.sas"]
+        status = _run(translate, tmp_dir, env, start + timeout_s)
+        if status is not None:
+            return _finish(status, start, "translator")
+        with open(tmp_dir / "task.sas") as sas:
+            search_cmd = [str(bin_dir / "downward"), "--search", search, "--internal-plan-file", "plan.txt"]
+            status = _run(search_cmd, tmp_dir, env, start + timeout_s, stdin=sas)
+        if status is not None:
+            return _finish(status, start, "search")
+        steps, cost = _read_plan(tmp_dir / "plan.txt")
+    return TaskPlanResult("solved", steps, cost, time.perf_counter() - start)
+
+
+def _run(cmd, cwd: Path, env, deadline: float, stdin=None) -> tuple[str, str] | None:
+    """Run `cmd` until `deadline`; None on success, else (status, message)."""
+    remaining = deadline - time.perf_counter()
+    if remaining <= 0:
+        return "timeout", "no time left"
+    try:
+        proc = subprocess.run(cmd, cwd=cwd, env=env, stdin=stdin, capture_output=True, text=True, timeout=remaining)
+    except subprocess.TimeoutExpired:
+        return "timeout", f"killed after {remaining:.2f} s"
+    if proc.returncode == 0:
+        return None
+    if proc.returncode in SEARCH_UNSOLVABLE:
+        return "unsolvable", "search space exhausted"
+    tail = (proc.stdout + proc.stderr).strip().splitlines()[-5:]
+    return "error", f"exit code {proc.returncode}: " + " | ".join(tail)
+
+
+def _finish(status: tuple[str, str], start: float, stage: str) -> TaskPlanResult:
+    kind, message = status
+    return TaskPlanResult(kind, time_s=time.perf_counter() - start, message=f"{stage}: {message}")
+
+
+def _read_plan(path: Path) -> tuple[tuple[tuple[str, tuple[str, ...]], ...], int | None]:
+    steps, cost = [], None
+    for line in path.read_text().splitlines():
+        line = line.strip()
+        if line.startswith(";"):
+            if "cost =" in line:
+                cost = int(line.split("=")[1].split()[0])
+            continue
+        if line:
+            name, *args = line.strip("()").split()
+            steps.append((name, tuple(args)))
+    return tuple(steps), cost

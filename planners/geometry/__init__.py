@@ -1,0 +1,1 @@
+"""Generic geometric tools on any MjModel: collision checking, mink IK, OMPL motion planning, samplers."""

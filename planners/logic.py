@@ -1,0 +1,137 @@
+"""Ground facts, conjunctive matching, derived predicates and plan simulation for the PDDL subset."""
+
+from __future__ import annotations
+
+from collections import defaultdict
+from collections.abc import Iterable, Iterator
+
+from planners.pddl import EQUALITY, Atom, Domain, Literal
+
+
+class Facts:
+    """A set of ground atoms indexed by predicate."""
+
+    def __init__(self, atoms: Iterable[Atom] = ()):
+        self._by_pred: dict[str, set[tuple[str, ...]]] = defaultdict(set)
+        for atom in atoms:
+            self.add(atom)
+
+    def add(self, atom: Atom) -> bool:
+        """Add `atom`; True when it was new."""
+        args = self._by_pred[atom.pred]
+        if atom.args in args:
+            return False
+        args.add(atom.args)
+        return True
+
+    def discard(self, atom: Atom) -> None:
+        self._by_pred[atom.pred].discard(atom.args)
+
+    def __contains__(self, atom: Atom) -> bool:
+        return atom.args in self._by_pred.get(atom.pred, ())
+
+    def args_of(self, pred: str) -> set[tuple[str, ...]]:
+        return self._by_pred.get(pred, set())
+
+    def atoms(self) -> Iterator[Atom]:
+        for pred, tuples in self._by_pred.items():
+            for args in tuples:
+                yield Atom(pred, args)
+
+    def copy(self) -> Facts:
+        out = Facts()
+        for pred, tuples in self._by_pred.items():
+            out._by_pred[pred] = set(tuples)
+        return out
+
+
+def is_variable(term: str) -> bool:
+    return term.startswith("?")
+
+
+class State:
+    """Facts plus the domain's derived predicates, evaluated on demand."""
+
+    def __init__(self, domain: Domain, facts: Facts):
+        self.domain = domain
+        self.facts = facts
+        self._axioms = defaultdict(list)
+        for axiom in domain.axioms:
+            self._axioms[axiom.head.pred].append(axiom)
+
+    def holds(self, literal: Literal) -> bool:
+        """Truth of a ground literal."""
+        atom = literal.atom
+        if atom.pred == EQUALITY:
+            value = atom.args[0] == atom.args[1]
+        elif atom.pred in self._axioms:
+            value = any(True for _ in self._derivations(atom))
+        else:
+            value = atom in self.facts
+        return value == literal.positive
+
+    def _derivations(self, atom: Atom) -> Iterator[dict[str, str]]:
+        for axiom in self._axioms[atom.pred]:
+            binding = dict(zip(axiom.head.args, atom.args))
+            yield from match(axiom.body, self, binding)
+
+
+def match(literals: Iterable[Literal], state: State | Facts, binding: dict[str, str] | None = None) -> Iterator[dict[str, str]]:
+    """Every extension of `binding` that makes all `literals` true. Variables must occur in a positive
+    non-derived literal (safe conjunctions); other literals are checked once ground."""
+    if isinstance(state, Facts):
+        facts, derived = state, frozenset()
+    else:
+        facts, derived = state.facts, state.domain.derived
+    joins = [l for l in literals if l.positive and l.atom.pred != EQUALITY and l.atom.pred not in derived]
+    checks = [l for l in literals if l not in joins]
+    yield from _join(joins, checks, facts, state, dict(binding or {}))
+
+
+def _join(joins, checks, facts: Facts, state, binding):
+    if not joins:
+        for literal in checks:
+            ground = Literal(literal.atom.substitute(binding), literal.positive)
+            if any(is_variable(a) for a in ground.atom.args):
+                raise ValueError(f"unsafe literal {literal}: its variables are not bound by a positive literal")
+            if isinstance(state, Facts):
+                if (ground.atom in facts) != ground.positive:
+                    return
+            elif not state.holds(ground):
+                return
+        yield binding
+        return
+    # Join the literal with the fewest candidate facts first.
+    literal = min(joins, key=lambda l: len(facts.args_of(l.atom.pred)))
+    rest = [l for l in joins if l is not literal]
+    pattern = literal.atom.args
+    for args in facts.args_of(literal.atom.pred):
+        extended = dict(binding)
+        for term, value in zip(pattern, args):
+            if is_variable(term):
+                if extended.setdefault(term, value) != value:
+                    break
+            elif term != value:
+                break
+        else:
+            yield from _join(rest, checks, facts, state, extended)
+
+
+def simulate(domain: Domain, init: Facts, steps: Iterable[tuple[str, tuple[str, ...]]], goal: Iterable[Literal]) -> str | None:
+    """Apply ground actions from `init`; None when every precondition and the goal hold, else why not."""
+    state = State(domain, init.copy())
+    for k, (name, args) in enumerate(steps):
+        action = domain.action_by_name[name]
+        binding = dict(zip(action.params, args))
+        for literal in action.precondition:
+            ground = Literal(literal.atom.substitute(binding), literal.positive)
+            if not state.holds(ground):
+                return f"step {k} ({name} {' '.join(args)}): precondition {ground} is false"
+        for atom in action.delete:
+            state.facts.discard(atom.substitute(binding))
+        for atom in action.add:
+            state.facts.add(atom.substitute(binding))
+    for literal in goal:
+        if not state.holds(literal):
+            return f"goal {literal} is false at the end of the plan"
+    return None

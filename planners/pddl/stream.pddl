@@ -1,0 +1,69 @@
+; Streams of the TIAGo block domain: samplers, inverse kinematics, motion planners and collision
+; tests. Each :stream is a Python generator (planners/tiago_streams.py, method named like the stream
+; with '-' as '_'); a stream without :outputs is a test. Facts certified here ground domain.pddl.
+(define (stream tiago-push)
+  (:stream sample-pose
+    :inputs (?o ?r)
+    :domain (Stackable ?o ?r)
+    :outputs (?p)
+    :certified (and (Pose ?o ?p) (Supported ?o ?p ?r)))
+
+  (:stream sample-grasp
+    :inputs (?o)
+    :domain (Graspable ?o)
+    :outputs (?g)
+    :certified (Grasp ?o ?g))
+
+  ; gripper side surface behind the block at ?p1, orthogonal to the push from ?p1 to ?p2
+  (:stream sample-align
+    :inputs (?o ?p1 ?p2)
+    :domain (and (Alignable ?o) (Pose ?o ?p1) (Pose ?o ?p2))
+    :outputs (?a)
+    :certified (Alignment ?o ?p1 ?p2 ?a))
+
+  ; base pose + torso + arm for a grasp, and the arm trajectory home -> grasp
+  (:stream inverse-kinematics
+    :inputs (?o ?p ?g)
+    :domain (and (Pose ?o ?p) (Grasp ?o ?g))
+    :outputs (?q ?t)
+    :certified (and (BConf ?q) (ATraj ?t) (Kin ?o ?p ?g ?q ?t)))
+
+  ; the same from a given base configuration (pick and place without moving the base)
+  (:stream inverse-kinematics-at-base
+    :inputs (?o ?p ?g ?q)
+    :domain (and (Pose ?o ?p) (Grasp ?o ?g) (BConf ?q))
+    :outputs (?t)
+    :certified (and (ATraj ?t) (Kin ?o ?p ?g ?q ?t)))
+
+  ; base pose + torso + arm for an alignment, and the arm trajectory home -> alignment
+  (:stream inverse-reachable-kinematics
+    :inputs (?o ?p1 ?p2 ?a)
+    :domain (Alignment ?o ?p1 ?p2 ?a)
+    :outputs (?q ?t)
+    :certified (and (BConf ?q) (ATraj ?t) (AlignKin ?o ?p1 ?a ?q ?t)))
+
+  ; the scripted push: joint interpolation from the alignment to the configuration that would put
+  ; the block at ?p2 if it were attached, then back home
+  (:stream plan-push-motion
+    :inputs (?o ?p1 ?p2 ?a ?q ?t1)
+    :domain (and (Alignment ?o ?p1 ?p2 ?a) (AlignKin ?o ?p1 ?a ?q ?t1))
+    :outputs (?t2)
+    :certified (and (ATraj ?t2) (PushMotion ?o ?p1 ?p2 ?t1 ?t2)))
+
+  ; differential-drive base path with the arm at home
+  (:stream plan-base-motion
+    :inputs (?q1 ?q2)
+    :domain (and (BConf ?q1) (BConf ?q2))
+    :outputs (?t)
+    :certified (and (BTraj ?t) (BaseMotion ?q1 ?t ?q2)))
+
+  (:stream test-cfree-pose-pose
+    :inputs (?o ?p ?o2 ?p2)
+    :domain (and (Pose ?o ?p) (Pose ?o2 ?p2))
+    :certified (CFreePosePose ?o ?p ?o2 ?p2))
+
+  (:stream test-cfree-traj-pose
+    :inputs (?t ?o2 ?p2)
+    :domain (and (ATraj ?t) (Pose ?o2 ?p2))
+    :certified (CFreeTrajPose ?t ?o2 ?p2))
+)

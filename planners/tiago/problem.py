@@ -1,0 +1,56 @@
+"""`build_problem(scene) -> Problem`: the TIAGo block task as a PDDLStream-style problem.
+
+Objects: the blocks (by their scene names), `table`, `region` (the goal plate), their initial poses
+`pinit<i>` and the start base configuration `q0`. Goal: every block On the region.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from models.scene import Scene
+from mjx_tamp.errors import PlanningError
+from planners.pddl import Atom, Literal, load_domain, load_streams
+from planners.problem import Problem
+from planners.tiago.streams import StreamConfig, TiagoStreams
+from planners.tiago.values import ObjPose
+from planners.tiago.world import TiagoWorld
+
+RESTING_TOL_M = 1e-3
+
+
+def build_problem(scene: Scene, seed: int | None = None, config: StreamConfig = StreamConfig()) -> Problem:
+    """The problem for `scene`; streams sample with `seed` (default: the scene's seed)."""
+    world = TiagoWorld(scene)
+    rng = np.random.default_rng(scene.config.seed if seed is None else seed)
+    streams = TiagoStreams(world, rng, config)
+    values = {"table": "table", "region": "region", "q0": world.base_init}
+    init = [Atom("handempty", ()), Atom("canmove", ()), Atom("bconf", ("q0",)), Atom("atbconf", ("q0",))]
+    goal = []
+    for i, spec in enumerate(scene.objects):
+        obj, pose_name = spec.name, f"pinit{i}"
+        pose = ObjPose(obj, np.array(spec.p_world_init, float), spec.yaw_init)
+        _check_resting(scene, spec, pose)
+        values[obj], values[pose_name] = obj, pose
+        init += [
+            Atom("graspable" if spec.graspable else "alignable", (obj,)),
+            Atom("stackable", (obj, "region")),
+            Atom("pose", (obj, pose_name)),
+            Atom("atpose", (obj, pose_name)),
+            Atom("supported", (obj, pose_name, "table")),
+        ]
+        if scene.region.contains_xy(pose.p_world[:2], spec.size_m[:2]):
+            init.append(Atom("supported", (obj, pose_name, "region")))
+        goal.append(Literal(Atom("on", (obj, "region"))))
+    return Problem(load_domain(), load_streams(), streams.functions(), values, tuple(init), tuple(goal), context=world)
+
+
+def _check_resting(scene: Scene, spec, pose: ObjPose) -> None:
+    table = scene.table
+    z_resting = table.top_z + 0.5 * spec.size_m[2]
+    on_table = np.all(np.abs(pose.p_world[:2] - np.asarray(table.center_xy)) <= 0.5 * np.asarray(table.size_xy))
+    if abs(pose.p_world[2] - z_resting) > RESTING_TOL_M or not on_table:
+        raise PlanningError(
+            f"{spec.name} at {pose.p_world.tolist()} is not resting on the table (its centre should be at "
+            f"z = {z_resting:.4f} m inside the table top): fix the scene"
+        )

@@ -1,0 +1,311 @@
+"""Stream functions of the TIAGo block domain (declared in planners/pddl/stream.pddl).
+
+Each method is named like its stream ('-' as '_'). Generators yield one output tuple per call, or
+None when that call failed; every call does a bounded amount of work (a few IK solves and RRT-Connect
+queries with a time limit), so the solver's budget holds.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterator
+from dataclasses import dataclass
+
+import numpy as np
+
+from planners.geometry.arm_motion import interpolate, path_is_valid, plan_joint_path
+from planners.geometry.base_motion import plan_base_path
+from planners.geometry.push_motion import attached_target, joint_interpolation, push_step_count
+from planners.geometry.samplers import push_alignment, push_approaches, push_direction, sample_placement, top_grasps
+from planners.tiago.values import Alignment, ArmTraj, BaseConf, BaseTraj, Grasp, ObjPose, Segment
+from planners.tiago.world import BASE_LIMIT_M, FINGERS_OPEN_M, TiagoWorld
+
+SWEPT_MARGIN_M = 0.25  # link radius + carried block + the other block's half diagonal, rounded up
+JOINT_STEP_RAD = 0.05
+
+
+@dataclass(frozen=True)
+class StreamConfig:
+    """Sizes [m], speeds [m/s], times [s]."""
+
+    fingertip_clearance_m: float = 0.015  # fingertips above the table (top grasp, downward push)
+    palm_clearance_m: float = 0.005  # palm above the block's top face (top grasp, downward push)
+    max_grasp_width_m: float = 0.08
+    held_fingers_m: float = 0.035  # fingers closed on a 7 cm block
+    approach_lift_m: float = 0.10  # pre-grasp / pre-push height above the contact pose
+    push_gap_m: float = 0.01  # fingers behind the block's back face before the push
+    push_fingers_m: float = 0.02  # finger opening while aligning and pushing (both fingers on the face)
+    push_speed_mps: float = 0.05
+    max_push_deviation_m: float = 0.05  # of the interpolated push's ee path from the straight line
+    pose_clearance_m: float = 0.005
+    table_margin_m: float = 0.08  # table placements keep this far from the edge
+    base_reach_m: tuple[float, float] = (0.35, 0.85)  # base centre to ee target, in the plane
+    base_yaw_noise_rad: float = 0.5
+    ik_attempts: int = 6  # base samples per IK stream call
+    at_base_calls: int = 2  # calls before the fixed-base IK stream counts as exhausted
+    rrt_time_s: float = 0.25
+    base_rrt_time_s: float = 0.5
+    corner_clearance_m: float = 0.32  # base centre from the table sides at the corners of routes around it
+    traj_check_stride: int = 2  # check every k-th configuration against other blocks
+
+
+class TiagoStreams:
+    def __init__(self, world: TiagoWorld, rng: np.random.Generator, config: StreamConfig = StreamConfig()):
+        self.world = world
+        self.rng = rng
+        self.config = config
+        scene = world.scene
+        self.areas = {
+            "table": (scene.table.center_xy, scene.table.size_xy, config.table_margin_m),
+            "region": (scene.region.center_xy, scene.region.size_xy, 0.0),
+        }
+        self.corner_routes = table_corner_routes(scene.table.center_xy, scene.table.size_xy, config.corner_clearance_m)
+
+    def functions(self) -> dict:
+        """Stream name -> function, for every method that implements a stream."""
+        return {name.replace("_", "-"): getattr(self, name) for name in STREAM_METHODS}
+
+    # -- samplers ----------------------------------------------------------------------------
+    def sample_pose(self, obj: str, area: str) -> Iterator[tuple | None]:
+        center, size, margin = self.areas[area]
+        spec = self.world.objects[obj]
+        yaw = None if spec.graspable else spec.yaw_init  # a pushed block moves as if attached
+        while True:
+            sample = sample_placement(self.rng, spec.size_m, center, size, self.world.support_z, yaw, margin)
+            yield None if sample is None else (ObjPose(obj, *sample),)
+
+    def sample_grasp(self, obj: str) -> Iterator[tuple]:
+        cfg, spec, gripper = self.config, self.world.objects[obj], self.world.gripper
+        depth = min(-gripper.palm_front_m - cfg.palm_clearance_m, spec.size_m[2] - gripper.tip_m - cfg.fingertip_clearance_m)
+        grasps = top_grasps(spec.size_m, depth, cfg.max_grasp_width_m)
+        for k in self.rng.permutation(len(grasps)):
+            yield (Grasp(obj, grasps[k]),)
+
+    def sample_align(self, obj: str, p1: ObjPose, p2: ObjPose) -> Iterator[tuple]:
+        """Pushes with the gripper pointing down or horizontal across the push, each both ways round."""
+        if np.linalg.norm(p2.p_world[:2] - p1.p_world[:2]) < 1e-3:
+            return
+        cfg, spec, gripper = self.config, self.world.objects[obj], self.world.gripper
+        height = spec.size_m[2]
+        down_height = max(gripper.tip_m + cfg.fingertip_clearance_m, height + cfg.palm_clearance_m - gripper.palm_front_m)
+        approaches = push_approaches(push_direction(p1.p_world, p2.p_world))
+        options = [(approaches[0], down_height, 0.0)]
+        # a side push centres the fingers on the block's face, at half its height
+        options += [(a, 0.5 * height, -0.5 * (gripper.tip_m + gripper.finger_back_m)) for a in approaches[1:]]
+        for k in self.rng.permutation(2 * len(options)):
+            approach, ee_height, shift = options[k // 2]
+            T = push_alignment(
+                p1.p_world, p1.yaw, p2.p_world, spec.size_m, approach, gripper.finger_radius_m + cfg.push_gap_m,
+                ee_height, self.world.support_z, shift, flip=bool(k % 2),
+            )
+            yield (Alignment(obj, p1, p2, T),)
+
+    # -- kinematics and motions --------------------------------------------------------------
+    def inverse_kinematics(self, obj: str, pose: ObjPose, grasp: Grasp) -> Iterator[tuple | None]:
+        T_grasp = pose.T_world_obj @ grasp.T_obj_ee
+        while True:
+            yield self._with_sampled_base(T_grasp, lambda base, q: self._grasp_traj(obj, pose, grasp, base, q))
+
+    def inverse_kinematics_at_base(self, obj: str, pose: ObjPose, grasp: Grasp, base: BaseConf) -> Iterator[tuple | None]:
+        T_grasp = pose.T_world_obj @ grasp.T_obj_ee
+        for _ in range(self.config.at_base_calls):
+            if np.linalg.norm(T_grasp[:2, 3] - base.xy_yaw[:2]) > self.config.base_reach_m[1]:
+                yield None
+                continue
+            solved = self._solve(base, T_grasp, self.world.arm_ik_joints, self._random_arm())
+            traj = None if solved is None else self._grasp_traj(obj, pose, grasp, base, solved[1])
+            yield None if traj is None else (traj,)
+
+    def inverse_reachable_kinematics(self, obj: str, p1: ObjPose, p2: ObjPose, align: Alignment) -> Iterator[tuple | None]:
+        """The base, torso and push-end arm configuration first (the end is the harder to reach),
+        then the alignment configuration from there with the arm alone."""
+        T_end = attached_target(align.T_world_ee, p1.p_world, p2.p_world)
+        while True:
+            yield self._with_sampled_base(T_end, lambda base, q_end: self._align_traj(obj, align, base, q_end))
+
+    def plan_push_motion(self, obj, p1: ObjPose, p2: ObjPose, align: Alignment, base: BaseConf, t1: ArmTraj) -> Iterator[tuple | None]:
+        cfg, world = self.config, self.world
+        q_align, q_end = t1.q_end, t1.push_end
+        push = joint_interpolation(q_align, q_end, push_step_count(np.linalg.norm(p2.p_world - p1.p_world), cfg.push_speed_mps))
+        held = (obj, np.linalg.inv(align.T_world_ee) @ p1.T_world_obj)
+        if self._push_deviation(base, push) > cfg.max_push_deviation_m or not all(
+            world.robot_ok(base, q, cfg.push_fingers_m, held=held, held_on_table=True) for q in push
+        ):
+            yield None
+            return
+        retreat = self._retreat(base, q_end, {obj: p2}, cfg.push_fingers_m)
+        if retreat is None:
+            yield None
+            return
+        segments = (Segment(push, cfg.push_fingers_m, held), Segment(retreat, cfg.push_fingers_m))
+        yield (self._traj("push", obj, base, segments),)
+
+    def plan_base_motion(self, q1: BaseConf, q2: BaseConf) -> Iterator[tuple | None]:
+        limit = BASE_LIMIT_M - 0.3
+        torso = max(q1.torso, q2.torso)  # drive with the torso up: the tucked arm clears the table
+        while True:
+            path = plan_base_path(
+                lambda s: self.world.base_ok(s, torso), q1.xy_yaw, q2.xy_yaw, ((-limit, limit), (-limit, limit)),
+                self.config.base_rrt_time_s, self._seed(), self.corner_routes,
+            )
+            yield None if path is None else (BaseTraj(path, q1, q2, torso),)
+
+    # -- collision tests ---------------------------------------------------------------------
+    def test_cfree_pose_pose(self, o1: str, p1: ObjPose, o2: str, p2: ObjPose) -> bool:
+        return o1 == o2 or self.world.poses_clear(p1, p2, self.config.pose_clearance_m)
+
+    def test_cfree_traj_pose(self, traj: ArmTraj, o2: str, p2: ObjPose) -> bool:
+        if o2 == traj.obj:
+            return True  # a skill's own block is an obstacle (or carried) when its motion is planned
+        lo, hi = traj.swept_xy
+        if np.any(p2.p_world[:2] < lo - SWEPT_MARGIN_M) or np.any(p2.p_world[:2] > hi + SWEPT_MARGIN_M):
+            return True
+        stride = self.config.traj_check_stride
+        for seg in traj.segments:
+            for q in list(seg.path[::stride]) + [seg.path[-1]]:
+                if not self.world.robot_ok(traj.base, q, seg.fingers_m, {o2: p2}, seg.held, only_obj=o2):
+                    return False
+        return True
+
+    # -- helpers -----------------------------------------------------------------------------
+    def _seed(self) -> int:
+        return int(self.rng.integers(1 << 30))
+
+    def _random_arm(self) -> np.ndarray:
+        w = self.world
+        return np.clip(w.home_arm + self.rng.normal(0.0, 0.3, 7), w.arm_lower, w.arm_upper)
+
+    def _solve(self, base: BaseConf, T_target: np.ndarray, joints, arm_init: np.ndarray):
+        """IK from (base, arm_init): (BaseConf, arm) or None; the base turns and the torso lifts
+        when `joints` include them."""
+        w = self.world
+        q = w.ik.solve(w.qpos(base, arm_init, FINGERS_OPEN_M), T_target, joints, q_nominal=w.qpos(base, w.home_arm, FINGERS_OPEN_M))
+        if q is None:
+            return None
+        return BaseConf(base.x, base.y, float(q[w.base_adr[2]]), float(q[w.torso_adr])), q[w.arm_adr].copy()
+
+    def _sample_base(self, target_xy: np.ndarray) -> BaseConf | None:
+        """A base facing `target_xy`, in a random direction from it, as close as the table allows
+        (then up to 15 cm farther) within reach."""
+        cfg, w = self.config, self.world
+        r_min, r_max = cfg.base_reach_m
+        torso_high = w.torso_range[1]
+        for _ in range(10):
+            psi = self.rng.uniform(-np.pi, np.pi)
+            u = np.array([np.cos(psi), np.sin(psi)])
+            yaw = float(psi + np.pi)
+            r = r_min
+            while r <= r_max and not w.base_ok(np.array([*(target_xy + r * u), yaw]), torso_high):
+                r += 0.02
+            if r > r_max:
+                continue
+            r = self.rng.uniform(r, min(r + 0.15, r_max))
+            xy = target_xy + r * u
+            if not w.base_ok(np.array([*xy, yaw]), torso_high):
+                continue
+            yaw += float(self.rng.uniform(-1.0, 1.0) * cfg.base_yaw_noise_rad)
+            return BaseConf(float(xy[0]), float(xy[1]), yaw, float(self.rng.uniform(*w.torso_range)))
+        return None
+
+    def _with_sampled_base(self, T_target: np.ndarray, make_traj):
+        """(BaseConf, ArmTraj) from a base sampled around the target, or None."""
+        for _ in range(self.config.ik_attempts):
+            base = self._sample_base(T_target[:2, 3])
+            if base is None:
+                continue
+            solved = self._solve(base, T_target, self.world.reach_ik_joints, self.world.home_arm)
+            if solved is None:
+                continue
+            traj = make_traj(*solved)
+            if traj is not None:
+                return (solved[0], traj)
+        return None
+
+    def _lifted(self, T: np.ndarray) -> np.ndarray:
+        T = T.copy()
+        T[2, 3] += self.config.approach_lift_m
+        return T
+
+    def _approach(self, base, q_contact, T_contact, obstacles, fingers_m):
+        """Arm path home -> above the contact pose -> contact pose, or None."""
+        w = self.world
+        ok = lambda q: w.robot_ok(base, q, fingers_m, obstacles)  # noqa: E731
+        if not ok(q_contact):
+            return None
+        solved = self._solve(base, self._lifted(T_contact), w.arm_ik_joints, q_contact)
+        if solved is None:
+            return None
+        descent = interpolate(solved[1], q_contact, JOINT_STEP_RAD)
+        if not path_is_valid(ok, descent):
+            return None
+        transit = plan_joint_path(ok, w.home_arm, solved[1], w.arm_lower, w.arm_upper, self.config.rrt_time_s, JOINT_STEP_RAD, self._seed())
+        return None if transit is None else np.vstack([transit, descent[1:]])
+
+    def _retreat(self, base, q_contact, obstacles, fingers_m):
+        """Arm path contact pose -> straight up -> home, or None."""
+        w = self.world
+        solved = self._solve(base, self._lifted(w.ee_pose_at(base, q_contact)), w.arm_ik_joints, q_contact)
+        if solved is None:
+            return None
+        ok = lambda q: w.robot_ok(base, q, fingers_m, obstacles)  # noqa: E731
+        lift = interpolate(q_contact, solved[1], JOINT_STEP_RAD)
+        if not path_is_valid(ok, lift):
+            return None
+        transit = plan_joint_path(ok, solved[1], w.home_arm, w.arm_lower, w.arm_upper, self.config.rrt_time_s, JOINT_STEP_RAD, self._seed())
+        return None if transit is None else np.vstack([lift, transit[1:]])
+
+    def _grasp_traj(self, obj: str, pose: ObjPose, grasp: Grasp, base: BaseConf, q_grasp: np.ndarray) -> ArmTraj | None:
+        """One arm path home -> grasp serves pick (approach open, back holding) and place (approach
+        holding, back open), so it must be free both with and without the block in the hand."""
+        cfg, w = self.config, self.world
+        held = (obj, np.linalg.inv(grasp.T_obj_ee))
+        approach = self._approach(base, q_grasp, pose.T_world_obj @ grasp.T_obj_ee, {obj: pose}, FINGERS_OPEN_M)
+        if approach is None or not path_is_valid(lambda q: w.robot_ok(base, q, cfg.held_fingers_m, held=held), approach):
+            return None
+        return self._traj("grasp", obj, base, (Segment(approach, cfg.held_fingers_m, held),))
+
+    def _align_traj(self, obj: str, align: Alignment, base: BaseConf, q_push_end: np.ndarray) -> ArmTraj | None:
+        solved = self._solve(base, align.T_world_ee, self.world.arm_ik_joints, q_push_end)
+        if solved is None:
+            return None
+        fingers = self.config.push_fingers_m
+        approach = self._approach(base, solved[1], align.T_world_ee, {obj: align.start}, fingers)
+        if approach is None:
+            return None
+        return self._traj("align", obj, base, (Segment(approach, fingers),), push_end=q_push_end)
+
+    def _push_deviation(self, base: BaseConf, push: np.ndarray) -> float:
+        """Largest distance [m] of the ee from the straight line between its ends along `push`."""
+        w = self.world
+        p = np.array([w.ee_pose_at(base, q)[:3, 3] for q in push])
+        chord = p[-1] - p[0]
+        s = np.clip((p - p[0]) @ chord / max(chord @ chord, 1e-12), 0.0, 1.0)
+        return float(np.max(np.linalg.norm(p - (p[0] + s[:, None] * chord), axis=1)))
+
+    def _traj(self, kind: str, obj: str, base: BaseConf, segments: tuple[Segment, ...], push_end=None) -> ArmTraj:
+        """An ArmTraj with the xy bounds swept by the arm links (for quick collision-test rejects)."""
+        w = self.world
+        lo, hi = np.full(2, np.inf), np.full(2, -np.inf)
+        for seg in segments:
+            for q in seg.path:
+                w.checker.update(w.qpos(base, q, seg.fingers_m))
+                xy = w.checker.data.geom_xpos[w.arm_geom_ids, :2]
+                lo, hi = np.minimum(lo, xy.min(axis=0)), np.maximum(hi, xy.max(axis=0))
+        return ArmTraj(kind, obj, base, segments, np.stack([lo, hi]), push_end)
+
+
+def table_corner_routes(center_xy, size_xy, clearance_m: float) -> list[np.ndarray]:
+    """Routes around a table: via one corner, or two neighbouring corners in either order."""
+    half = 0.5 * np.asarray(size_xy) + clearance_m
+    corners = [np.asarray(center_xy) + half * s for s in ((1, 1), (-1, 1), (-1, -1), (1, -1))]
+    routes = [c[None] for c in corners]
+    for k in range(4):
+        a, b = corners[k], corners[(k + 1) % 4]
+        routes += [np.stack([a, b]), np.stack([b, a])]
+    return routes
+
+
+STREAM_METHODS = (
+    "sample_pose", "sample_grasp", "sample_align", "inverse_kinematics", "inverse_kinematics_at_base",
+    "inverse_reachable_kinematics", "plan_push_motion", "plan_base_motion", "test_cfree_pose_pose",
+    "test_cfree_traj_pose",
+)

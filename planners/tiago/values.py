@@ -1,0 +1,93 @@
+"""Python values behind the PDDL objects of the TIAGo domain. Arrays are in the world frame unless
+the name says otherwise; arm configurations are the 7 arm joints [rad]."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from planners.geometry.frames import make_T, rot_z
+
+
+@dataclass(frozen=True, eq=False)
+class ObjPose:
+    obj: str
+    p_world: np.ndarray  # block centre [m]
+    yaw: float  # [rad]
+
+    @property
+    def T_world_obj(self) -> np.ndarray:
+        return make_T(self.p_world, rot_z(self.yaw))
+
+
+@dataclass(frozen=True, eq=False)
+class Grasp:
+    obj: str
+    T_obj_ee: np.ndarray
+
+
+@dataclass(frozen=True, eq=False)
+class Alignment:
+    """Where the gripper stands to push `obj` from `start` to `goal`."""
+
+    obj: str
+    start: ObjPose
+    goal: ObjPose
+    T_world_ee: np.ndarray
+
+
+@dataclass(frozen=True, eq=False)
+class BaseConf:
+    x: float  # [m]
+    y: float  # [m]
+    yaw: float  # [rad]
+    torso: float  # torso lift [m]
+
+    @property
+    def xy_yaw(self) -> np.ndarray:
+        return np.array([self.x, self.y, self.yaw])
+
+
+@dataclass(frozen=True, eq=False)
+class Segment:
+    """Arm joint path (N, 7) at a fixed base, fingers at `fingers_m`, carrying `held` (the block and
+    T_ee_obj) or nothing."""
+
+    path: np.ndarray
+    fingers_m: float
+    held: tuple[str, np.ndarray] | None = None
+
+
+@dataclass(frozen=True, eq=False)
+class ArmTraj:
+    """An arm skill's motion at base `base`, `segments` in order.
+
+    - "grasp": one segment home -> grasp configuration, with the block in hand (it serves pick and
+      place: played forward, the hand closes or opens, played backward);
+    - "align": one segment home -> above the block -> behind it;
+    - "push": the scripted push (joint targets at 20 Hz, the block moving as if attached), then the
+      retreat up and home.
+    """
+
+    kind: str
+    obj: str
+    base: BaseConf
+    segments: tuple[Segment, ...]
+    swept_xy: np.ndarray  # (2, 2): xy bounds [m] of the arm links along the motion
+    push_end: np.ndarray | None = None  # "align" only: the arm configuration that would put the block
+    # at the push goal if it were attached, solved together with the alignment
+
+    @property
+    def q_end(self) -> np.ndarray:
+        return self.segments[-1].path[-1]
+
+
+@dataclass(frozen=True, eq=False)
+class BaseTraj:
+    """Lift the torso to `torso_drive`, follow `path`, set the torso to the goal's."""
+
+    path: np.ndarray  # (N, 3) x [m], y [m], yaw [rad]; turns in place and straight drives only
+    start: BaseConf
+    goal: BaseConf
+    torso_drive: float  # [m]
