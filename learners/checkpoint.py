@@ -1,0 +1,90 @@
+"""Orbax checkpoints of a run: every seed's full training carry plus JSON metadata.
+
+Layout: <run>/checkpoints/<epoch>/{state, meta}; meta holds the resolved config, the epoch, the
+normalisation statistics and the data dimensions, so a checkpoint alone rebuilds its learner.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from pathlib import Path
+from typing import Any
+
+import jax
+import orbax.checkpoint as ocp
+
+from learners import config as config_io
+from learners.errors import LearnerError
+from learners.learner import Learner, Spec
+from learners.normalize import NormStats
+from learners.train import Runner, programs, seed_keys
+
+
+class Checkpoints:
+    """Saves and restores the stacked runners of all seeds, one checkpoint per saved epoch."""
+
+    def __init__(self, directory: Path, max_to_keep: int | None = None, read_only: bool = False):
+        self.directory = Path(directory).resolve()
+        options = ocp.CheckpointManagerOptions(max_to_keep=max_to_keep, create=not read_only,
+                                               read_only=read_only)
+        self.manager = ocp.CheckpointManager(self.directory, options=options)
+
+    def epochs(self) -> list[int]:
+        return sorted(self.manager.all_steps())
+
+    def path(self, epoch: int) -> str:
+        return str(self.directory / str(epoch))
+
+    def save(self, epoch: int, runners: Runner, meta: dict[str, Any]) -> None:
+        self.manager.save(epoch, args=ocp.args.Composite(
+            state=ocp.args.StandardSave(runners), meta=ocp.args.JsonSave(meta)))
+
+    def restore(self, epoch: int, like: Runner) -> tuple[Runner, dict[str, Any]]:
+        """The runners saved at `epoch`, with the structure, shapes and dtypes of `like`."""
+        out = self.manager.restore(epoch, args=ocp.args.Composite(
+            state=ocp.args.StandardRestore(like), meta=ocp.args.JsonRestore()))
+        return out.state, out.meta
+
+    def read_meta(self, epoch: int) -> dict[str, Any]:
+        return self.manager.restore(epoch, args=ocp.args.Composite(meta=ocp.args.JsonRestore())).meta
+
+    def close(self) -> None:
+        self.manager.wait_until_finished()
+        self.manager.close()
+
+
+def checkpoint_meta(config, epoch: int, spec: Spec, action_dim: int) -> dict[str, Any]:
+    return {"epoch": epoch, "config": config_io.to_json(config), "norm": spec.norm.to_json(),
+            "dims": {"obs": spec.obs_dim, "goal": spec.goal_dim, "action": action_dim}}
+
+
+@dataclasses.dataclass(frozen=True)
+class Restored:
+    """A checkpoint loaded for use: `state` has a leading seed axis (vmap `learner.policy` over it)."""
+
+    config: config_io.TrainConfig
+    learner: Learner
+    state: Any
+    epoch: int
+
+
+def load_checkpoint(run_dir: str | Path, epoch: int | None = None) -> Restored:
+    """The checkpoint of `run_dir` at `epoch` (default: the latest)."""
+    ckpts = Checkpoints(Path(run_dir) / "checkpoints", read_only=True)
+    try:
+        saved = ckpts.epochs()
+        if not saved:
+            raise LearnerError(f"{run_dir} holds no checkpoints; train first with `mjx-tamp train`")
+        epoch = saved[-1] if epoch is None else epoch
+        if epoch not in saved:
+            raise LearnerError(f"{run_dir} has no checkpoint at epoch {epoch}; saved epochs: {saved}")
+        meta = ckpts.read_meta(epoch)
+        config = config_io.from_json(meta["config"])
+        dims = meta["dims"]
+        spec = Spec(NormStats.from_json(meta["norm"]), dims["obs"], dims["goal"])
+        progs = programs(config, dims["action"])
+        like = jax.eval_shape(lambda: progs.init_runners(seed_keys(config), spec))
+        runners, _ = ckpts.restore(epoch, like)
+    finally:
+        ckpts.close()
+    return Restored(config, progs.learner, runners.state, epoch)

@@ -1,0 +1,133 @@
+"""The host training loop: resumable runs with checkpoints, per-epoch losses and progress.
+
+A run directory holds `config.json` (the resolved configuration), `losses.csv` and `checkpoints/`.
+Calling `fit` again on the same directory resumes from its last checkpoint.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import time
+from pathlib import Path
+from typing import Any, Callable
+
+import jax
+import numpy as np
+from tqdm.auto import tqdm
+
+from learners import config as config_io
+from learners.checkpoint import Checkpoints, checkpoint_meta
+from learners.config import TrainConfig
+from learners.dataset import load_dataset
+from learners.errors import LearnerError, NonFiniteLossError
+from learners.history import History
+from learners.train import programs, seed_keys, spec_of
+
+
+@dataclasses.dataclass(frozen=True)
+class FitResult:
+    """What a finished run produced; `state` is the final learner state of all seeds (leading axis)."""
+
+    out_dir: str
+    checkpoints: list[str]
+    epochs: int
+    final_train_loss: list[float]  # per seed, mean over the last epoch's gradient steps
+    final_valid_loss: list[float]  # per seed, on the validation split after the last epoch
+    resumed_from: int | None
+    state: Any = dataclasses.field(repr=False)
+
+    def to_json(self) -> dict[str, Any]:
+        record = dataclasses.asdict(self)
+        del record["state"]
+        return record
+
+
+def fit(config: TrainConfig, out_dir: str | Path, progress: bool = True,
+        on_epoch: Callable[[int, dict[str, np.ndarray]], None] | None = None) -> FitResult:
+    """Train `config.seeds` seeds for `config.epochs` epochs into `out_dir`, resuming if possible.
+
+    `on_epoch(epoch, metrics)` is called after each epoch with per-seed metrics. Raises
+    LearnerError for bad data or a conflicting run directory before training starts, and
+    NonFiniteLossError (keeping earlier checkpoints) when a loss becomes NaN or infinite.
+    """
+    out = Path(out_dir)
+    _check_resumable(out, config)
+    dataset = load_dataset(config.data, config.algo.needs_next_obs)
+    out.mkdir(parents=True, exist_ok=True)
+    config_io.save(config, out / "config.json")
+    progs = programs(config, dataset.action_dim)
+    spec = spec_of(dataset)
+    runners = progs.init_runners(seed_keys(config), spec)
+    ckpts = Checkpoints(out / "checkpoints", config.max_checkpoints)
+    bar = tqdm(total=config.epochs, unit="epoch", desc=config.algo.name, disable=not progress)
+    try:
+        start = _last_epoch(ckpts, config)
+        if start:
+            runners, _ = ckpts.restore(start, runners)
+            bar.update(start)
+        history = History(out / "losses.csv", keep_through=start)
+        for epoch in range(start + 1, config.epochs + 1):
+            tic = time.perf_counter()
+            runners, metrics = progs.epoch(runners, dataset.data)
+            metrics = jax.device_get(metrics)
+            history.append(epoch, metrics)
+            _check_finite(metrics, epoch, ckpts)
+            if epoch % config.checkpoint_every == 0 or epoch == config.epochs:
+                ckpts.save(epoch, runners, checkpoint_meta(config, epoch, spec, dataset.action_dim))
+            steps_per_s = config.seeds * config.steps_per_epoch / (time.perf_counter() - tic)
+            bar.set_postfix(train=f"{metrics['train/loss'].mean():.4g}",
+                            valid=f"{metrics['valid/loss'].mean():.4g}", steps_s=f"{steps_per_s:.0f}")
+            bar.update(1)
+            if on_epoch is not None:
+                on_epoch(epoch, metrics)
+    finally:
+        bar.close()
+        ckpts.close()
+    final = history.last_epoch()
+    return FitResult(str(out), [ckpts.path(e) for e in ckpts.epochs()], config.epochs,
+                     final["train_loss"], final["valid_loss"], start or None, runners.state)
+
+
+def _check_resumable(out: Path, config: TrainConfig) -> None:
+    """A run already in `out` must differ from `config` at most in `epochs`."""
+    path = out / "config.json"
+    if not path.exists():
+        return
+    old = config_io.to_json(dataclasses.replace(config_io.load(path), epochs=config.epochs))
+    new = config_io.to_json(config)
+    if old != new:
+        raise LearnerError(f"{out} holds a run with a different configuration "
+                           f"({', '.join(sorted(_diff(old, new)))}); use a new --out, "
+                           "or the same settings to resume")
+
+
+def _diff(a: dict, b: dict, prefix: str = "") -> list[str]:
+    keys = set(a) | set(b)
+    out = []
+    for k in keys:
+        if isinstance(a.get(k), dict) and isinstance(b.get(k), dict):
+            out += _diff(a[k], b[k], f"{prefix}{k}.")
+        elif a.get(k) != b.get(k):
+            out.append(f"{prefix}{k}")
+    return out
+
+
+def _last_epoch(ckpts: Checkpoints, config: TrainConfig) -> int:
+    saved = ckpts.epochs()
+    if saved and saved[-1] > config.epochs:
+        raise LearnerError(f"{ckpts.directory} already holds epoch {saved[-1]} > --epochs "
+                           f"{config.epochs}; ask for at least {saved[-1]} epochs or use a new --out")
+    return saved[-1] if saved else 0
+
+
+def _check_finite(metrics: dict[str, np.ndarray], epoch: int, ckpts: Checkpoints) -> None:
+    ok = np.isfinite(metrics["train/loss"]) & np.isfinite(metrics["valid/loss"])
+    if ok.all():
+        return
+    seeds = [int(s) for s in np.flatnonzero(~ok)]
+    saved = ckpts.epochs()
+    last = ckpts.path(saved[-1]) if saved else None
+    kept = f"the last good checkpoint is {last}" if last else "no checkpoint was saved yet"
+    raise NonFiniteLossError(
+        f"loss became NaN or infinite at epoch {epoch} for seeds {seeds}; training stopped and "
+        f"{kept}. Lower the learning rates or check the dataset.", epoch, seeds, last)
