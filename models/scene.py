@@ -43,7 +43,7 @@ class SceneConfig:
     init_xy_m: tuple[tuple[float, float], ...] | None = None  # fixed initial centres instead of sampling
     random_yaw: bool = True
     friction_block_table: float = 0.5
-    friction_block_gripper: float = 1.0
+    friction_block_gripper: float = 0.5
     friction_block_block: float = 0.5
 
     def to_json(self) -> str:

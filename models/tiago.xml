@@ -91,14 +91,14 @@
                       <!-- Fingers slide apart along +y (left) and -y (right); 0 = closed, 0.045 m = open. -->
                       <body name="gripper_left_finger_link" pos="0 0 0.115" gravcomp="1">
                         <joint name="gripper_left_finger_joint" class="finger" axis="0 1 0"/>
-                        <geom name="finger_left_collision" class="finger" fromto="0 0.008 0.012 0 0.008 0.085" mass="0.107001"/>
+                        <geom name="finger_left_collision" class="finger" fromto="0 0.008 0.012 0 0.008 0.11" mass="0.107001"/>
                       </body>
                       <body name="gripper_right_finger_link" pos="0 0 0.115" gravcomp="1">
                         <joint name="gripper_right_finger_joint" class="finger" axis="0 -1 0"/>
-                        <geom name="finger_right_collision" class="finger" fromto="0 -0.008 0.012 0 -0.008 0.085" mass="0.107001"/>
+                        <geom name="finger_right_collision" class="finger" fromto="0 -0.008 0.012 0 -0.008 0.11" mass="0.107001"/>
                       </body>
                       <!-- End-effector frame: between the finger pads; z = approach, y = opening. -->
-                      <site name="ee" pos="0 0 0.165" size="0.008" rgba="1 0 0 1" group="3"/>
+                      <site name="ee" pos="0 0 0.185" size="0.008" rgba="1 0 0 1" group="3"/>
                     </body>
                   </body>
                 </body>

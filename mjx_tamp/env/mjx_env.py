@@ -36,10 +36,10 @@ class MjxPushEnv:
 
     def reset(self, instance: PushInstance) -> MjxPushState:
         data = mjx.make_data(self.mjx_model).replace(
-            qpos=jnp.asarray(instance.qpos, dtype=jnp.float32), ctrl=jnp.asarray(instance.ctrl, dtype=jnp.float32)
+            qpos=jnp.asarray(instance.qpos), ctrl=jnp.asarray(instance.ctrl)
         )
         data = mjx.forward(self.mjx_model, data)
-        goal = jnp.asarray(instance.p_world_goal, dtype=jnp.float32)
+        goal = jnp.asarray(instance.p_world_goal)
         return MjxPushState(data=data, task=self._read(data, goal, None, 0, jnp.bool_(False)), p_world_goal=goal)
 
     def step(self, state: MjxPushState, action: jax.Array) -> MjxPushState:

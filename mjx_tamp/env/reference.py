@@ -20,7 +20,7 @@ from mjx_tamp.errors import SceneError
 
 FINGER_OUTER_OFFSET_M = 0.016  # closed fingers: outer face of one finger from the ee site along y
 STANDOFF_M = 0.01  # gap between finger and object at the start
-EE_HEIGHT_ABOVE_TOP_M = 0.075  # ee site above the table top: finger tips just clear it
+EE_HEIGHT_ABOVE_TOP_M = 0.055  # ee above the table top: finger tips clear it by 7 mm, the palm the block by 5 mm
 
 
 def reference_instance(scene: Scene, object_index: int = 0, iterations: int = 300) -> PushInstance:
@@ -57,6 +57,11 @@ def reference_instance(scene: Scene, object_index: int = 0, iterations: int = 30
     miss = np.linalg.norm(p_target - data.site_xpos[site])
     if miss > 5e-3:
         raise SceneError(f"object {obj.name} is out of reach of the starting base (ee misses by {miss:.3f} m)")
+    mujoco.mj_forward(model, data)
+    for contact in data.contact[: data.ncon]:
+        if contact.dist < -1e-4:
+            pair = (model.geom(contact.geom1).name, model.geom(contact.geom2).name)
+            raise SceneError(f"reference push start penetrates {pair} by {-contact.dist:.4f} m")
     ctrl = data.ctrl.copy()
     for name in (TORSO_JOINT, *ARM_JOINTS, *FINGER_JOINTS):
         ctrl[model.actuator(name).id] = data.qpos[model.jnt_qposadr[model.joint(name).id]]
@@ -64,20 +69,30 @@ def reference_instance(scene: Scene, object_index: int = 0, iterations: int = 30
 
 
 def push_actions(scene: Scene, instance: PushInstance, n_steps: int, speed_m_per_step: float = 0.004) -> np.ndarray:
-    """(n_steps, 7) constant action moving the ee toward the goal at `speed_m_per_step` (first-order)."""
+    """(n_steps, 7) actions that move the ee horizontally toward the goal at `speed_m_per_step`.
+
+    Planned kinematically on the arm targets (resolved-rate IK at each step), executed open loop.
+    """
     model = scene.model()
     data = mujoco.MjData(model)
     data.qpos[:] = instance.qpos
-    _kinematics(model, data)
     site = model.site(EE_SITE).id
-    jacp = np.zeros((3, model.nv))
-    mujoco.mj_jacSite(model, data, jacp, None, site)
-    J = jacp[:, [model.jnt_dofadr[model.joint(n).id] for n in ARM_JOINTS]]
+    qadr = model.jnt_qposadr[[model.joint(n).id for n in ARM_JOINTS]]
+    dadr = model.jnt_dofadr[[model.joint(n).id for n in ARM_JOINTS]]
+    jacp, jacr = np.zeros((3, model.nv)), np.zeros((3, model.nv))
+    _kinematics(model, data)
     direction = instance.p_world_goal - data.site_xpos[site]
     direction[2] = 0.0
-    v = speed_m_per_step * direction / np.linalg.norm(direction)
-    dq = J.T @ np.linalg.solve(J @ J.T + 1e-4 * np.eye(3), v)
-    return np.tile(np.clip(dq / task.MAX_DQ_RAD, -1.0, 1.0), (n_steps, 1))
+    v = np.concatenate([speed_m_per_step * direction / np.linalg.norm(direction), np.zeros(3)])
+    actions = np.zeros((n_steps, len(ARM_JOINTS)))
+    for t in range(n_steps):
+        _kinematics(model, data)
+        mujoco.mj_jacSite(model, data, jacp, jacr, site)
+        J = np.vstack([jacp, jacr])[:, dadr]
+        dq = J.T @ np.linalg.solve(J @ J.T + 1e-4 * np.eye(6), v)
+        actions[t] = np.clip(dq / task.MAX_DQ_RAD, -1.0, 1.0)
+        data.qpos[qadr] += actions[t] * task.MAX_DQ_RAD
+    return actions
 
 
 def _kinematics(model: mujoco.MjModel, data: mujoco.MjData) -> None:

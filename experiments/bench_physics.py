@@ -1,0 +1,114 @@
+"""Physics throughput of the push scene: MuJoCo C on one core and MJX at large batch.
+
+    python -m experiments.bench_physics                 # GPU sizes: batch 1k, 4k, 16k
+    python -m experiments.bench_physics --tiny          # CPU smoke run: batch 2
+
+Every env starts from the reference push start (gripper beside the block) with a per-env random
+perturbation of the push action, so contacts are active throughout. A control step is 10 physics
+steps; figures count physics steps. Prints a Markdown table and writes JSON with --out.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import platform
+import time
+
+import jax
+import jax.numpy as jnp
+import numpy as np
+
+from models import SceneConfig, build_scene
+from mjx_tamp.env.mjx_env import MjxPushEnv
+from mjx_tamp.env.reference import push_actions, reference_instance
+
+SCENE = SceneConfig(n_objects=1, init_xy_m=((-0.3, 0.05),), random_yaw=False)
+
+
+def bench_mujoco_c(scene, instance, actions) -> dict:
+    from mjx_tamp.env import PushEnv
+
+    env = PushEnv(scene)
+    env.reset(instance)
+    start = time.perf_counter()
+    for a in actions:
+        env.step(a)
+    seconds = time.perf_counter() - start
+    steps = len(actions) * env.layout.n_substeps
+    return {"backend": "mujoco-c", "batch": 1, "physics_steps_per_s": steps / seconds, "seconds": seconds}
+
+
+def bench_mjx(env: MjxPushEnv, instance, actions, batch: int, seed: int = 0) -> dict:
+    key = jax.random.PRNGKey(seed)
+    noise = 0.2 * jax.random.normal(key, (len(actions), batch, actions.shape[1]))
+    batch_actions = jnp.clip(jnp.asarray(actions)[:, None, :] + noise, -1.0, 1.0)
+    instances = jax.tree_util.tree_map(lambda x: jnp.broadcast_to(jnp.asarray(x), (batch,) + np.shape(x)), instance)
+
+    @jax.jit
+    def rollout(instances, batch_actions):
+        states = jax.vmap(env.reset)(instances)
+
+        def body(states, a):
+            states = jax.vmap(env.step)(states, a)
+            return states, states.task.failed
+
+        states, failed = jax.lax.scan(body, states, batch_actions)
+        return states.task.obs, failed.any(axis=0)
+
+    start = time.perf_counter()
+    compiled = rollout.lower(instances, batch_actions).compile()
+    compile_s = time.perf_counter() - start
+    jax.block_until_ready(compiled(instances, batch_actions))  # warm-up
+    start = time.perf_counter()
+    obs, failed = jax.block_until_ready(compiled(instances, batch_actions))
+    seconds = time.perf_counter() - start
+    steps = batch * len(actions) * env.layout.n_substeps
+    record = {
+        "backend": f"mjx-{jax.default_backend()}",
+        "batch": batch,
+        "physics_steps_per_s": steps / seconds,
+        "seconds": seconds,
+        "compile_s": compile_s,
+        "failed_envs": int(np.asarray(failed).sum()),
+        "finite": bool(np.all(np.isfinite(np.asarray(obs)))),
+    }
+    stats = jax.devices()[0].memory_stats() or {}
+    if "peak_bytes_in_use" in stats:
+        record["peak_gpu_memory_gib"] = stats["peak_bytes_in_use"] / 2**30
+    return record
+
+
+def main(argv=None) -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--tiny", action="store_true", help="CPU smoke size")
+    parser.add_argument("--batches", type=int, nargs="*", default=[1024, 4096, 16384])
+    parser.add_argument("--control-steps", type=int, default=20)
+    parser.add_argument("--out", help="write the records as JSON here")
+    args = parser.parse_args(argv)
+    batches, n_ctrl = ([2], 2) if args.tiny else (args.batches, args.control_steps)
+
+    scene = build_scene(SCENE)
+    instance = reference_instance(scene)
+    actions = push_actions(scene, instance, n_ctrl, speed_m_per_step=0.003)
+    records = [bench_mujoco_c(scene, instance, push_actions(scene, instance, 100, speed_m_per_step=0.003))]
+    env = MjxPushEnv(scene)
+    for batch in batches:
+        records.append(bench_mjx(env, instance, actions, batch))
+        print(json.dumps(records[-1]), flush=True)
+
+    device = jax.devices()[0].device_kind if jax.default_backend() == "gpu" else platform.processor() or "cpu"
+    print(f"\ndevice: {device}; model: nq={scene.model().nq} nv={scene.model().nv} pairs={scene.model().npair}; "
+          f"{n_ctrl} control steps x 10 physics steps per rollout")
+    print("| backend | batch | physics steps/s | compile s | peak GPU GiB |")
+    print("|---|---|---|---|---|")
+    for r in records:
+        print(f"| {r['backend']} | {r['batch']} | {r['physics_steps_per_s']:,.0f} | {r.get('compile_s', float('nan')):.1f} "
+              f"| {r.get('peak_gpu_memory_gib', float('nan')):.2f} |")
+    if args.out:
+        with open(args.out, "w") as f:
+            json.dump({"device": device, "records": records}, f, indent=1)
+
+
+if __name__ == "__main__":
+    main()

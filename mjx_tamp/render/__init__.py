@@ -1,0 +1,1 @@
+"""Offscreen images of scenes (and, later, videos of plans and rollouts)."""
