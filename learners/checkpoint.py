@@ -26,7 +26,8 @@ class Checkpoints:
     def __init__(self, directory: Path, max_to_keep: int | None = None, read_only: bool = False):
         self.directory = Path(directory).resolve()
         options = ocp.CheckpointManagerOptions(max_to_keep=max_to_keep, create=not read_only,
-                                               read_only=read_only)
+                                               read_only=read_only,
+                                               cleanup_tmp_directories=not read_only)
         self.manager = ocp.CheckpointManager(self.directory, options=options)
 
     def epochs(self) -> list[int]:
@@ -66,6 +67,10 @@ class Restored:
     learner: Learner
     state: Any
     epoch: int
+
+    def policy_params(self):
+        """`act` parameters of every seed, stacked: use `jax.vmap(learner.act, (0, ...))`."""
+        return jax.vmap(self.learner.policy)(self.state)
 
 
 def load_checkpoint(run_dir: str | Path, epoch: int | None = None) -> Restored:

@@ -53,19 +53,20 @@ def fit(config: TrainConfig, out_dir: str | Path, progress: bool = True,
     out = Path(out_dir)
     _check_resumable(out, config)
     dataset = load_dataset(config.data, config.algo.needs_next_obs)
-    out.mkdir(parents=True, exist_ok=True)
-    config_io.save(config, out / "config.json")
     progs = programs(config, dataset.action_dim)
     spec = spec_of(dataset)
     runners = progs.init_runners(seed_keys(config), spec)
+    out.mkdir(parents=True, exist_ok=True)
     ckpts = Checkpoints(out / "checkpoints", config.max_checkpoints)
-    bar = tqdm(total=config.epochs, unit="epoch", desc=config.algo.name, disable=not progress)
+    bar = None
     try:
         start = _last_epoch(ckpts, config)
+        config_io.save(config, out / "config.json")
         if start:
             runners, _ = ckpts.restore(start, runners)
-            bar.update(start)
         history = History(out / "losses.csv", keep_through=start)
+        bar = tqdm(total=config.epochs, initial=start, unit="epoch", desc=config.algo.name,
+                   disable=not progress)
         for epoch in range(start + 1, config.epochs + 1):
             tic = time.perf_counter()
             runners, metrics = progs.epoch(runners, dataset.data)
@@ -80,12 +81,14 @@ def fit(config: TrainConfig, out_dir: str | Path, progress: bool = True,
             bar.update(1)
             if on_epoch is not None:
                 on_epoch(epoch, metrics)
+        checkpoints = [ckpts.path(e) for e in ckpts.epochs()]
     finally:
-        bar.close()
+        if bar is not None:
+            bar.close()
         ckpts.close()
     final = history.last_epoch()
-    return FitResult(str(out), [ckpts.path(e) for e in ckpts.epochs()], config.epochs,
-                     final["train_loss"], final["valid_loss"], start or None, runners.state)
+    return FitResult(str(out), checkpoints, config.epochs, final["train_loss"], final["valid_loss"],
+                     start or None, runners.state)
 
 
 def _check_resumable(out: Path, config: TrainConfig) -> None:

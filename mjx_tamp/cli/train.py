@@ -7,6 +7,7 @@ checkpoints; running the same command again resumes from the last checkpoint. Ex
 
 from __future__ import annotations
 
+import argparse
 import dataclasses
 import json
 import sys
@@ -18,8 +19,8 @@ _DEFAULTS = {f.name: f.default for f in dataclasses.fields(TrainConfig)}
 
 
 def register(subparsers) -> None:
-    doc = __doc__.split("\n\n")
-    p = subparsers.add_parser("train", help=doc[0].split(": ", 1)[1], description="\n\n".join(doc[1:]))
+    p = subparsers.add_parser("train", help="train BC-RNN or BCQ policies on a dataset (resumable)",
+                              description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("algo", choices=sorted(ALGORITHMS), help="learner to train")
     p.add_argument("--data", required=True, help="robomimic-format HDF5 dataset")
     p.add_argument("--out", required=True, help="run directory (resumed when it exists)")
@@ -64,7 +65,7 @@ def run(args) -> int:
     }
     human = (f"{args.algo}: {result.epochs} epochs × {config.seeds} seeds → {result.out_dir}\n"
              f"final loss (mean over seeds): train {record['final_train_loss']:.5g}, "
-             f"valid {record['final_valid_loss']:.5g}; {len(result.checkpoints)} checkpoints")
+             f"valid {record['final_valid_loss']:.5g}; checkpoints: {len(result.checkpoints)}")
     emit(args, record, human)
     return 0
 

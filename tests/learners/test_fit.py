@@ -32,6 +32,8 @@ def test_checkpoint_round_trip(toy_path, tmp_path, algo):
     _assert_trees_equal(restored.state, result.state)
     norm = load_dataset(config.data).norm
     _assert_trees_equal(jax.tree.map(lambda x: x[0], restored.state.norm), norm)
+    params = restored.policy_params()
+    assert jax.tree.leaves(params)[0].shape[0] == 2
     earlier = load_checkpoint(tmp_path / "run", epoch=1)
     assert not np.array_equal(jax.tree.leaves(earlier.state)[0], jax.tree.leaves(restored.state)[0])
     assert (tmp_path / "run" / "config.json").exists()
