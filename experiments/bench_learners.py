@@ -1,0 +1,185 @@
+"""Benchmark the JAX learners: aggregate gradient steps/s for 1, 20 and 60 vmapped seeds, and peak
+device memory for 60 seeds on the 10k-demo dataset size.
+
+Paper network sizes on synthetic data of the paper's size (1000 demos, ~83k transitions; 10,000
+demos, ~830k). Each timed epoch is the training program as `mjx-tamp train` runs it: 100 gradient
+steps in one lax.scan plus 10 validation batches. Memory is measured in a fresh process per
+learner (jax device memory_stats, GPU only). `--tiny` runs the same code at toy sizes (CPU check).
+
+    PYTHONPATH=$PWD python experiments/bench_learners.py --out bench_learners.json
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import jax
+import numpy as np
+
+from learners import default_config, load_dataset, seed_keys, with_overrides, write_synthetic
+from learners.train import programs, spec_of
+
+# robomimic 0.3.0 (PyTorch), paper MG settings, one H200 (facts.md §H) [gradient steps/s].
+ROBOMIMIC_STEPS_PER_S = {"bc-rnn": 47.4, "bcq": 27.3}
+# Experiment 1: 3 dataset sizes × 20 seeds × 2000 epochs × 100 steps, per learner.
+SWEEP_STEPS = 3 * 20 * 2000 * 100
+SWEEP_SEEDS = 20
+
+PAPER = {"demos": 1000, "memory_demos": 10_000, "seeds": (1, 20, 60), "memory_seeds": 60, "epochs": 3}
+TINY = {"demos": 20, "memory_demos": 40, "seeds": (1, 2, 3), "memory_seeds": 3, "epochs": 2}
+TINY_NETS = {
+    "bc-rnn": {"algo.hidden_dim": "16", "steps_per_epoch": "10", "valid_batches": "2"},
+    "bcq": {"algo.critic_layers": "[16, 16]", "algo.vae_layers": "[16, 16]",
+            "algo.actor_layers": "[16, 16]", "steps_per_epoch": "10", "valid_batches": "2"},
+}
+
+
+def main() -> None:
+    args = _parser().parse_args()
+    if args.matmul_precision:
+        jax.config.update("jax_default_matmul_precision", args.matmul_precision)
+    if args.memory_probe:
+        print(json.dumps(_memory_probe(args)))
+        return
+    scale = TINY if args.tiny else PAPER
+    data_dir = Path(args.data_dir)
+    data_dir.mkdir(parents=True, exist_ok=True)
+    data = _dataset(data_dir, scale["demos"])
+    rows = [_throughput(args, algo, data, seeds, scale["epochs"])
+            for algo in args.algos for seeds in scale["seeds"]]
+    memory = [] if args.no_memory else [
+        _memory(args, algo, _dataset(data_dir, scale["memory_demos"]), scale["memory_seeds"])
+        for algo in args.algos]
+    report = {"device": str(jax.devices()[0].device_kind), "backend": jax.default_backend(),
+              "jax": jax.__version__, "matmul_precision": args.matmul_precision or "default",
+              "tiny": args.tiny, "throughput": rows, "memory": memory,
+              "sweep_hours": _sweep_hours(rows)}
+    print(_markdown(report))
+    print(json.dumps(report, indent=2))
+    if args.out:
+        Path(args.out).write_text(json.dumps(report, indent=2) + "\n")
+
+
+def _parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    p.add_argument("--tiny", action="store_true", help="toy sizes, runs in about a minute on a CPU")
+    p.add_argument("--algos", nargs="+", default=["bc-rnn", "bcq"])
+    p.add_argument("--data-dir", default="/tmp/mjx_tamp_bench", help="synthetic datasets (reused)")
+    p.add_argument("--out", help="also write the JSON report here")
+    p.add_argument("--no-memory", action="store_true", help="skip the 10k-demo memory measurement")
+    p.add_argument("--unroll", action="store_true", help="unroll BC-RNN's LSTM time loop")
+    p.add_argument("--matmul-precision", choices=["default", "high", "highest"],
+                   help="jax_default_matmul_precision (default: JAX's; TF32 on recent GPUs)")
+    p.add_argument("--memory-probe", help=argparse.SUPPRESS)  # internal: ALGO for a child process
+    p.add_argument("--probe-data", help=argparse.SUPPRESS)
+    p.add_argument("--probe-seeds", type=int, help=argparse.SUPPRESS)
+    return p
+
+
+def _dataset(data_dir: Path, demos: int) -> str:
+    path = data_dir / f"synthetic_{demos}.h5"
+    if not path.exists():
+        tic = time.perf_counter()
+        total = write_synthetic(str(path), demos=demos, seed=0)
+        print(f"wrote {path}: {demos} demos, {total} transitions in {time.perf_counter() - tic:.1f} s",
+              file=sys.stderr)
+    return str(path)
+
+
+def _config(args, algo: str, data: str, seeds: int):
+    config = default_config(algo, data, seeds=seeds)
+    overrides = dict(TINY_NETS[algo]) if args.tiny else {}
+    if args.unroll and algo == "bc-rnn":
+        overrides["algo.unroll"] = "true"
+    return with_overrides(config, overrides)
+
+
+def _throughput(args, algo: str, data: str, seeds: int, epochs: int) -> dict:
+    config = _config(args, algo, data, seeds)
+    dataset = load_dataset(config.data, config.algo.needs_next_obs)
+    progs = programs(config, dataset.action_dim)
+    runners = progs.init_runners(seed_keys(config), spec_of(dataset))
+    tic = time.perf_counter()
+    runners, metrics = progs.epoch(runners, dataset.data)
+    jax.block_until_ready(metrics)
+    first = time.perf_counter() - tic
+    tic = time.perf_counter()
+    for _ in range(epochs):
+        runners, metrics = progs.epoch(runners, dataset.data)
+    jax.block_until_ready(metrics)
+    elapsed = time.perf_counter() - tic
+    steps = seeds * config.steps_per_epoch * epochs
+    rate = steps / elapsed
+    params = sum(x.size for x in jax.tree.leaves(progs.learner.policy(runners.state))) // seeds
+    row = {"algo": algo, "seeds": seeds, "transitions": dataset.transitions,
+           "compile_and_first_epoch_s": round(first, 2), "epoch_s": round(elapsed / epochs, 4),
+           "steps_per_s": round(rate, 1), "steps_per_s_per_seed": round(rate / seeds, 1),
+           "vs_robomimic": round(rate / ROBOMIMIC_STEPS_PER_S[algo], 1),
+           "policy_params_per_seed": int(params),
+           "final_train_loss": float(np.mean(metrics["train/loss"]))}
+    print(f"{algo} × {seeds} seeds: {rate:.0f} steps/s", file=sys.stderr)
+    return row
+
+
+def _memory(args, algo: str, data: str, seeds: int) -> dict:
+    """Peak device memory of `seeds` seeds on `data`, measured in a fresh process."""
+    cmd = [sys.executable, __file__, "--memory-probe", algo, "--probe-data", data,
+           "--probe-seeds", str(seeds)]
+    cmd += ["--tiny"] * args.tiny + ["--unroll"] * args.unroll
+    cmd += ["--matmul-precision", args.matmul_precision] if args.matmul_precision else []
+    out = subprocess.run(cmd, check=True, capture_output=True, text=True).stdout
+    return json.loads(out.strip().splitlines()[-1])
+
+
+def _memory_probe(args) -> dict:
+    config = _config(args, args.memory_probe, args.probe_data, args.probe_seeds)
+    dataset = load_dataset(config.data, config.algo.needs_next_obs)
+    progs = programs(config, dataset.action_dim)
+    runners = progs.init_runners(seed_keys(config), spec_of(dataset))
+    for _ in range(2):
+        runners, metrics = progs.epoch(runners, dataset.data)
+    jax.block_until_ready(metrics)
+    stats = jax.devices()[0].memory_stats() or {}
+    gib = lambda n: round(n / 2**30, 3)
+    return {"algo": args.memory_probe, "seeds": args.probe_seeds, "transitions": dataset.transitions,
+            "dataset_gib": gib(sum(x.nbytes for x in jax.tree.leaves(dataset.data))),
+            "train_state_gib": gib(sum(x.nbytes for x in jax.tree.leaves(runners))),
+            "peak_gib": gib(stats["peak_bytes_in_use"]) if "peak_bytes_in_use" in stats else None}
+
+
+def _sweep_hours(rows: list[dict]) -> dict:
+    """Experiment 1's training time per learner at the 20-seed throughput (or the nearest seed count)."""
+    out = {}
+    for algo in {r["algo"] for r in rows}:
+        best = min((r for r in rows if r["algo"] == algo), key=lambda r: abs(r["seeds"] - SWEEP_SEEDS))
+        out[algo] = round(SWEEP_STEPS / best["steps_per_s"] / 3600, 2)
+    out["total"] = round(sum(out.values()), 2)
+    return out
+
+
+def _markdown(report: dict) -> str:
+    lines = [f"Device: {report['device']} ({report['backend']}), jax {report['jax']}, "
+             f"matmul precision {report['matmul_precision']}", "",
+             "| learner | seeds | aggregate steps/s | per seed | × robomimic (H200) | epoch [s] | compile + 1st epoch [s] |",
+             "|---|---|---|---|---|---|---|"]
+    for r in report["throughput"]:
+        lines.append(f"| {r['algo']} | {r['seeds']} | {r['steps_per_s']:.0f} | {r['steps_per_s_per_seed']:.0f} | "
+                     f"{r['vs_robomimic']} | {r['epoch_s']} | {r['compile_and_first_epoch_s']} |")
+    if report["memory"]:
+        lines += ["", "| learner | seeds | transitions | dataset [GiB] | train state [GiB] | peak [GiB] |",
+                  "|---|---|---|---|---|---|"]
+        lines += [f"| {m['algo']} | {m['seeds']} | {m['transitions']} | {m['dataset_gib']} | "
+                  f"{m['train_state_gib']} | {m['peak_gib']} |" for m in report["memory"]]
+    hours = report["sweep_hours"]
+    lines += ["", "Experiment 1 training sweep (3 sizes × 20 seeds × 2000 epochs per learner) at these rates: "
+              + ", ".join(f"{k} {v} h" for k, v in sorted(hours.items()))]
+    return "\n".join(lines)
+
+
+if __name__ == "__main__":
+    main()
