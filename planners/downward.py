@@ -1,14 +1,17 @@
-"""Fast Downward as a subprocess (the build shipped by the up-fast-downward package).
+"""Fast Downward as subprocesses (the build shipped by the up-fast-downward package).
 
-`find_plan(domain_pddl, problem_pddl, timeout_s)` runs the translator and the search with a wall-clock
-limit (the processes are killed when it passes), so a call never outlasts its timeout by more than
-process start-up.
+`find_plan(domain_pddl, problem_pddl, timeout_s)` translates the task in a long-lived translator
+process (planners/fd_translate_worker.py, restarted when needed) and runs the `downward` search
+binary, both under one wall-clock limit: a process that would outlast it is killed, so a call never
+outlasts its timeout by more than process start-up.
 """
 
 from __future__ import annotations
 
+import atexit
 import importlib.util
 import os
+import select
 import subprocess
 import sys
 import tempfile
@@ -49,6 +52,43 @@ def downward_bin_dir() -> Path:
     return bin_dir
 
 
+class _Translator:
+    """The translator worker process and its one-line protocol."""
+
+    def __init__(self):
+        self.proc: subprocess.Popen | None = None
+
+    def translate(self, domain: Path, problem: Path, sas: Path, deadline: float) -> tuple[str, str] | None:
+        if self.proc is None or self.proc.poll() is not None:
+            worker = Path(__file__).with_name("fd_translate_worker.py")
+            self.proc = subprocess.Popen(
+                [sys.executable, "-I", "-S", str(worker), str(downward_bin_dir())],
+                stdin=subprocess.PIPE, stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True, bufsize=1,
+            )
+        self.proc.stdin.write(f"{domain}\t{problem}\t{sas}\n")
+        self.proc.stdin.flush()
+        remaining = deadline - time.perf_counter()
+        ready, _, _ = select.select([self.proc.stdout], [], [], max(remaining, 0.0))
+        if not ready:
+            self.close()
+            return "timeout", f"translator killed after {max(remaining, 0.0):.2f} s"
+        answer = self.proc.stdout.readline().strip()
+        if answer == "ok":
+            return None
+        self.close()
+        return "error", answer or "translator exited"
+
+    def close(self) -> None:
+        if self.proc is not None:
+            self.proc.kill()
+            self.proc.wait()
+            self.proc = None
+
+
+_TRANSLATOR = _Translator()
+atexit.register(_TRANSLATOR.close)
+
+
 def find_plan(domain_pddl: str, problem_pddl: str, timeout_s: float, search: str = DEFAULT_SEARCH) -> TaskPlanResult:
     """Plan with Fast Downward within `timeout_s` [s] of wall-clock time."""
     start = time.perf_counter()
@@ -57,27 +97,25 @@ def find_plan(domain_pddl: str, problem_pddl: str, timeout_s: float, search: str
         tmp_dir = Path(tmp)
         (tmp_dir / "domain.pddl").write_text(domain_pddl)
         (tmp_dir / "problem.pddl").write_text(problem_pddl)
-        env = dict(os.environ, PYTHONPATH=str(bin_dir))
-        translate = [sys.executable, "-m", "fast_downward.translate", "domain.pddl", "problem.pddl", "--sas-file", "task.sas"]
-        status = _run(translate, tmp_dir, env, start + timeout_s)
+        status = _TRANSLATOR.translate(tmp_dir / "domain.pddl", tmp_dir / "problem.pddl", tmp_dir / "task.sas", start + timeout_s)
         if status is not None:
             return _finish(status, start, "translator")
         with open(tmp_dir / "task.sas") as sas:
             search_cmd = [str(bin_dir / "downward"), "--search", search, "--internal-plan-file", "plan.txt"]
-            status = _run(search_cmd, tmp_dir, env, start + timeout_s, stdin=sas)
+            status = _run(search_cmd, tmp_dir, start + timeout_s, stdin=sas)
         if status is not None:
             return _finish(status, start, "search")
         steps, cost = _read_plan(tmp_dir / "plan.txt")
     return TaskPlanResult("solved", steps, cost, time.perf_counter() - start)
 
 
-def _run(cmd, cwd: Path, env, deadline: float, stdin=None) -> tuple[str, str] | None:
+def _run(cmd, cwd: Path, deadline: float, stdin=None) -> tuple[str, str] | None:
     """Run `cmd` until `deadline`; None on success, else (status, message)."""
     remaining = deadline - time.perf_counter()
     if remaining <= 0:
         return "timeout", "no time left"
     try:
-        proc = subprocess.run(cmd, cwd=cwd, env=env, stdin=stdin, capture_output=True, text=True, timeout=remaining)
+        proc = subprocess.run(cmd, cwd=cwd, stdin=stdin, capture_output=True, text=True, timeout=remaining)
     except subprocess.TimeoutExpired:
         return "timeout", f"killed after {remaining:.2f} s"
     if proc.returncode == 0:

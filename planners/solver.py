@@ -6,9 +6,11 @@ Loop until the budget is spent:
    offers one more (optimistic) output, and instances on optimistic inputs chain up to `max_depth`;
    tests on optimistic inputs are assumed to pass;
 3. let Fast Downward plan with the skills and with one action per optimistic instance, costed
-   1 + calls + failures so it prefers concrete values and streams that have not failed;
+   1 + calls + failures so it prefers concrete values and streams that have not failed; an instance
+   whose last `dormant_after` calls failed offers nothing until the task planner finds no plan
+   without it;
 4. call the streams of that plan in order, binding each optimistic output to the concrete value it
-   returns; on a failure, record it and replan;
+   returns; on a failure, record it against the instance and the producers of its inputs, and replan;
 5. when all succeed, check the plan with the concrete values (collision tests included): done if it
    holds, else replan.
 """
@@ -28,7 +30,8 @@ from planners.plan import Plan, SolveStats, Step
 from planners.problem import Problem, check_problem
 
 DEFAULT_BUDGET_S = 30.0  # the paper's TAMP budget
-DEFAULT_MAX_DEPTH = 6  # optimistic values built on at most this many optimistic levels
+DEFAULT_MAX_DEPTH = 5  # optimistic values built on at most this many optimistic levels
+DEFAULT_DORMANT_AFTER = 1  # failed calls in a row before an instance stops offering outputs
 OPTIMISTIC_PREFIX = "opt-"
 
 
@@ -40,6 +43,7 @@ class _Instance:
     inputs: tuple[str, ...]
     calls: int = 0
     failures: int = 0
+    failures_in_a_row: int = 0
     exhausted: bool = False
     iterator: Any = None
 
@@ -65,10 +69,12 @@ class _Search:
     values: dict[str, Any] = field(default_factory=dict)
     facts: Facts = field(default_factory=Facts)
     instances: dict[tuple, _Instance] = field(default_factory=dict)
+    producers: dict[str, _Instance] = field(default_factory=dict)  # concrete object -> the instance that made it
     tests_done: set[tuple] = field(default_factory=set)
     names: itertools.count = field(default_factory=itertools.count)
     last_failure: str = "no stream was called"
     domain_pddl: str = ""
+    dormant_after: int = 1
 
     def __post_init__(self):
         self.domain_pddl = writer.render_domain(self.problem.domain, self.problem.streams)
@@ -95,7 +101,10 @@ class _Search:
                 out = None
             if out is None:
                 instance.failures += 1
+                instance.failures_in_a_row += 1
                 self._count(self.stats.stream_failures, decl.name, 1)
+            else:
+                instance.failures_in_a_row = 0
             return out
         finally:
             self._count(self.stats.stream_calls, decl.name, 1)
@@ -141,9 +150,9 @@ class _Search:
                     if level >= self.max_depth:
                         continue
                     instance = self.instances.get((decl.name, inputs))
-                    if instance is not None and instance.exhausted:
+                    if instance is not None and (instance.exhausted or instance.failures_in_a_row >= self.dormant_after):
                         continue
-                    outputs = tuple(f"{OPTIMISTIC_PREFIX}{v[1:]}{next(self.names)}" for v in decl.outputs)
+                    outputs = tuple(f"{OPTIMISTIC_PREFIX}{v[1:]}_{next(self.names)}" for v in decl.outputs)
                     binding.update(zip(decl.outputs, outputs))
                     for name in outputs:
                         depth[name] = level + 1
@@ -164,11 +173,26 @@ class _Search:
             init.append(Atom(writer.instance_pred(inst.decl), args))
             costs.append((Atom(writer.cost_function(inst.decl), args), inst.cost))
             objects.update(inst.outputs)
+        objects -= set(writer.stream_constants(self.problem.streams))
         problem_pddl = writer.render_problem(domain, objects, init, costs, self.problem.goal)
         result = find_plan(self.domain_pddl, problem_pddl, timeout_s=self.deadline - time.perf_counter())
         self.stats.task_plans += 1
         self.stats.task_plan_time_s += result.time_s
         return result
+
+    def _blame_producers(self, inputs: tuple[str, ...]) -> None:
+        """A failure also counts against the instances that produced the failing call's inputs: a
+        sampled value whose consumers fail is a poor value to keep building on."""
+        for producer in {id(p): p for p in (self.producers.get(a) for a in inputs) if p is not None}.values():
+            producer.failures += 1
+            producer.failures_in_a_row += 1
+
+    def wake(self) -> bool:
+        """Let instances that failed offer outputs again; False when none was dormant."""
+        dormant = [i for i in self.instances.values() if not i.exhausted and i.failures_in_a_row >= self.dormant_after]
+        for instance in dormant:
+            instance.failures_in_a_row = 0
+        return bool(dormant)
 
     # -- binding -----------------------------------------------------------------------------
     def bind(self, stream_steps) -> dict[str, str] | None:
@@ -184,13 +208,15 @@ class _Search:
             out = self._call(decl, inputs)
             if out is None:
                 self.last_failure = f"stream {decl.name} failed on {' '.join(inputs)}"
+                self._blame_producers(inputs)
                 return None
             if len(out) != len(decl.outputs):
                 raise ValueError(f"stream {decl.name} returned {len(out)} values for outputs {decl.outputs}")
             concrete = {}
             for var, opt_name, value in zip(decl.outputs, args[n_in:], out):
-                real = f"{var[1:]}{next(self.names)}"
+                real = f"{var[1:]}_{next(self.names)}"
                 self.values[real] = value
+                self.producers[real] = self.instances[(decl.name, inputs)]
                 binding[opt_name] = real
                 concrete[var] = real
             sub = dict(zip(decl.inputs, inputs)) | concrete
@@ -199,12 +225,17 @@ class _Search:
         return binding
 
 
-def solve(problem: Problem, budget_s: float = DEFAULT_BUDGET_S, max_depth: int = DEFAULT_MAX_DEPTH) -> Plan:
+def solve(
+    problem: Problem,
+    budget_s: float = DEFAULT_BUDGET_S,
+    max_depth: int = DEFAULT_MAX_DEPTH,
+    dormant_after: int = DEFAULT_DORMANT_AFTER,
+) -> Plan:
     """Solve within `budget_s` [s] of wall-clock time; the Plan says solved or why not."""
     check_problem(problem)
     start = time.perf_counter()
     stats = SolveStats()
-    search = _Search(problem, start + budget_s, max_depth, stats)
+    search = _Search(problem, start + budget_s, max_depth, stats, dormant_after=dormant_after)
 
     def not_solved(reason: str) -> Plan:
         return Plan(False, (), time.perf_counter() - start, reason, stats)
@@ -214,6 +245,8 @@ def solve(problem: Problem, budget_s: float = DEFAULT_BUDGET_S, max_depth: int =
         optimistic, assumed = search.instantiate()
         result = search.task_plan(optimistic, assumed)
         if result.status == "unsolvable":
+            if search.wake():
+                continue
             return not_solved("no task plan exists, even with optimistic stream outputs")
         if result.status == "error":
             return not_solved(f"task planner error: {result.message}")

@@ -35,9 +35,11 @@ def render_domain(domain: Domain, streams: Iterable[StreamDecl]) -> str:
         predicates.append(f"({instance_pred(decl)} {params})")
         functions.append(f"({cost_function(decl)} {params})")
     requirements = sorted(set(domain.requirements) | {":action-costs"})
+    constants = stream_constants(streams)
     lines = [
         f"(define (domain {domain.name})",
         f"  (:requirements {' '.join(requirements)})",
+        *([f"  (:constants {' '.join(constants)})"] if constants else []),
         "  (:predicates " + "\n    ".join(predicates) + ")",
         "  (:functions " + " ".join(functions) + ")",
     ]
@@ -48,6 +50,12 @@ def render_domain(domain: Domain, streams: Iterable[StreamDecl]) -> str:
     return "\n".join(lines) + "\n"
 
 
+def stream_constants(streams: Iterable[StreamDecl]) -> list[str]:
+    """Objects that stream declarations name (not variables): domain constants in the PDDL."""
+    names = {a for s in streams for atom in s.domain + s.certified for a in atom.args if not a.startswith("?")}
+    return sorted(names)
+
+
 def render_problem(
     domain: Domain,
     objects: Iterable[str],
@@ -55,7 +63,8 @@ def render_problem(
     costs: Iterable[tuple[Atom, int]],
     goal: Iterable[Literal],
 ) -> str:
-    """`costs` pairs each stream instance atom `(cost-<name> args)` with its integer cost."""
+    """`costs` pairs each stream instance atom `(cost-<name> args)` with its integer cost;
+    `objects` must leave out the domain's constants."""
     init_lines = [str(a) for a in init] + ["(= (total-cost) 0)"]
     init_lines += [f"(= {atom} {cost})" for atom, cost in costs]
     return "\n".join([

@@ -8,11 +8,15 @@ import numpy as np
 
 CONTROL_HZ = 20.0
 MAX_PUSH_STEPS = 200  # the paper's horizon
+MAX_DQ_RAD = 0.025  # largest arm joint change per control step: the push env's action scale
 
 
-def push_step_count(distance_m: float, speed_mps: float, control_hz: float = CONTROL_HZ) -> int:
-    """Control steps to push `distance_m` at `speed_mps` (at least 1, at most MAX_PUSH_STEPS)."""
-    return int(np.clip(np.ceil(distance_m / speed_mps * control_hz), 1, MAX_PUSH_STEPS))
+def push_step_count(distance_m: float, dq_rad: np.ndarray, speed_mps: float, control_hz: float = CONTROL_HZ) -> int:
+    """Control steps to push `distance_m` at `speed_mps` with no joint moving more than MAX_DQ_RAD
+    per step for the joint change `dq_rad` (at least 1; may exceed MAX_PUSH_STEPS)."""
+    by_speed = distance_m / speed_mps * control_hz
+    by_joints = float(np.max(np.abs(dq_rad))) / MAX_DQ_RAD
+    return max(1, int(np.ceil(max(by_speed, by_joints))))
 
 
 def attached_target(T_world_ee_start: np.ndarray, p_world_obj_start: np.ndarray, p_world_obj_goal: np.ndarray) -> np.ndarray:

@@ -13,6 +13,7 @@
     ; certified by streams (see stream.pddl)
     (Pose ?o ?p)
     (Supported ?o ?p ?r)
+    (PushGoal ?o ?p1 ?p2)
     (Grasp ?o ?g)
     (Alignment ?o ?p1 ?p2 ?a)
     (BConf ?q)

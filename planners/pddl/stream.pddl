@@ -4,9 +4,16 @@
 (define (stream tiago-push)
   (:stream sample-pose
     :inputs (?o ?r)
-    :domain (Stackable ?o ?r)
+    :domain (and (Graspable ?o) (Stackable ?o ?r))
     :outputs (?p)
     :certified (and (Pose ?o ?p) (Supported ?o ?p ?r)))
+
+  ; where to push a block from a pose on the table: into ?r, or to a stop on the table on the way
+  (:stream sample-push-goal
+    :inputs (?o ?p1 ?r)
+    :domain (and (Alignable ?o) (Supported ?o ?p1 table) (Stackable ?o ?r))
+    :outputs (?p2)
+    :certified (and (Pose ?o ?p2) (Supported ?o ?p2 ?r) (PushGoal ?o ?p1 ?p2)))
 
   (:stream sample-grasp
     :inputs (?o)
@@ -17,7 +24,7 @@
   ; gripper side surface behind the block at ?p1, orthogonal to the push from ?p1 to ?p2
   (:stream sample-align
     :inputs (?o ?p1 ?p2)
-    :domain (and (Alignable ?o) (Pose ?o ?p1) (Pose ?o ?p2))
+    :domain (PushGoal ?o ?p1 ?p2)
     :outputs (?a)
     :certified (Alignment ?o ?p1 ?p2 ?a))
 

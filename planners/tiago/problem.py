@@ -1,7 +1,10 @@
 """`build_problem(scene) -> Problem`: the TIAGo block task as a PDDLStream-style problem.
 
 Objects: the blocks (by their scene names), `table`, `region` (the goal plate), their initial poses
-`pinit<i>` and the start base configuration `q0`. Goal: every block On the region.
+`pinit<i>` and the start base configuration `q0`. Goal: every block On the region. Blocks that must
+be pushed may also be pushed to an intermediate pose on the table: TIAGo reaches about 0.8 m from its
+base centre and the base cannot go under the table, so a block far out on a long side cannot be
+pushed into the central region in one push from anywhere.
 """
 
 from __future__ import annotations
@@ -35,6 +38,8 @@ def build_problem(scene: Scene, seed: int | None = None, config: StreamConfig = 
         init += [
             Atom("graspable" if spec.graspable else "alignable", (obj,)),
             Atom("stackable", (obj, "region")),
+            # A block that must be pushed may need a stop on the table on its way (see module doc).
+            *([] if spec.graspable else [Atom("stackable", (obj, "table"))]),
             Atom("pose", (obj, pose_name)),
             Atom("atpose", (obj, pose_name)),
             Atom("supported", (obj, pose_name, "table")),

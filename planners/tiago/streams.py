@@ -14,7 +14,7 @@ import numpy as np
 
 from planners.geometry.arm_motion import interpolate, path_is_valid, plan_joint_path
 from planners.geometry.base_motion import plan_base_path
-from planners.geometry.push_motion import attached_target, joint_interpolation, push_step_count
+from planners.geometry.push_motion import MAX_PUSH_STEPS, attached_target, joint_interpolation, push_step_count
 from planners.geometry.samplers import push_alignment, push_approaches, push_direction, sample_placement, top_grasps
 from planners.tiago.values import Alignment, ArmTraj, BaseConf, BaseTraj, Grasp, ObjPose, Segment
 from planners.tiago.world import BASE_LIMIT_M, FINGERS_OPEN_M, TiagoWorld
@@ -38,9 +38,13 @@ class StreamConfig:
     max_push_deviation_m: float = 0.05  # of the interpolated push's ee path from the straight line
     pose_clearance_m: float = 0.005
     table_margin_m: float = 0.08  # table placements keep this far from the edge
+    goal_margin_m: float = 0.02  # push goals keep the block this far inside the region
+    goal_candidates: int = 4  # push goals: the nearest of this many region samples
+    stop_distance_m: tuple[float, float] = (0.1, 0.4)  # intermediate push stops on the table, from the block
+    sample_tries: int = 50
     base_reach_m: tuple[float, float] = (0.35, 0.85)  # base centre to ee target, in the plane
     base_yaw_noise_rad: float = 0.5
-    ik_attempts: int = 6  # base samples per IK stream call
+    ik_attempts: int = 12  # base samples per IK stream call
     at_base_calls: int = 2  # calls before the fixed-base IK stream counts as exhausted
     rrt_time_s: float = 0.25
     base_rrt_time_s: float = 0.5
@@ -68,10 +72,35 @@ class TiagoStreams:
     def sample_pose(self, obj: str, area: str) -> Iterator[tuple | None]:
         center, size, margin = self.areas[area]
         spec = self.world.objects[obj]
-        yaw = None if spec.graspable else spec.yaw_init  # a pushed block moves as if attached
         while True:
-            sample = sample_placement(self.rng, spec.size_m, center, size, self.world.support_z, yaw, margin)
+            sample = sample_placement(self.rng, spec.size_m, center, size, self.world.support_z, None, margin)
             yield None if sample is None else (ObjPose(obj, *sample),)
+
+    def sample_push_goal(self, obj: str, p1: ObjPose, area: str) -> Iterator[tuple | None]:
+        """Into the region: the nearest of a few uniform samples (short pushes reach and succeed
+        more often); on the table: a stop within push range. The block keeps its yaw (it moves as
+        if attached to the gripper)."""
+        cfg, spec = self.config, self.world.objects[obj]
+        center, size, margin = self.areas[area]
+        if area == "region":
+            margin, n_candidates, reach = cfg.goal_margin_m, cfg.goal_candidates, (0.0, np.inf)
+        else:
+            n_candidates, reach = 1, cfg.stop_distance_m
+        while True:
+            candidates = []
+            for _ in range(cfg.sample_tries):
+                sample = sample_placement(self.rng, spec.size_m, center, size, self.world.support_z, p1.yaw, margin)
+                if sample is None:
+                    break
+                if reach[0] <= np.linalg.norm(sample[0][:2] - p1.p_world[:2]) <= reach[1]:
+                    candidates.append(sample)
+                    if len(candidates) == n_candidates:
+                        break
+            if not candidates:
+                yield None
+                continue
+            p, yaw = min(candidates, key=lambda c: np.linalg.norm(c[0][:2] - p1.p_world[:2]))
+            yield (ObjPose(obj, p, yaw),)
 
     def sample_grasp(self, obj: str) -> Iterator[tuple]:
         cfg, spec, gripper = self.config, self.world.objects[obj], self.world.gripper
@@ -117,27 +146,18 @@ class TiagoStreams:
 
     def inverse_reachable_kinematics(self, obj: str, p1: ObjPose, p2: ObjPose, align: Alignment) -> Iterator[tuple | None]:
         """The base, torso and push-end arm configuration first (the end is the harder to reach),
-        then the alignment configuration from there with the arm alone."""
+        then the alignment configuration from there with the arm alone; the push between them is
+        checked here too, so that the alignment is only certified when its push is possible."""
         T_end = attached_target(align.T_world_ee, p1.p_world, p2.p_world)
         while True:
             yield self._with_sampled_base(T_end, lambda base, q_end: self._align_traj(obj, align, base, q_end))
 
     def plan_push_motion(self, obj, p1: ObjPose, p2: ObjPose, align: Alignment, base: BaseConf, t1: ArmTraj) -> Iterator[tuple | None]:
-        cfg, world = self.config, self.world
-        q_align, q_end = t1.q_end, t1.push_end
-        push = joint_interpolation(q_align, q_end, push_step_count(np.linalg.norm(p2.p_world - p1.p_world), cfg.push_speed_mps))
-        held = (obj, np.linalg.inv(align.T_world_ee) @ p1.T_world_obj)
-        if self._push_deviation(base, push) > cfg.max_push_deviation_m or not all(
-            world.robot_ok(base, q, cfg.push_fingers_m, held=held, held_on_table=True) for q in push
-        ):
-            yield None
-            return
-        retreat = self._retreat(base, q_end, {obj: p2}, cfg.push_fingers_m)
-        if retreat is None:
-            yield None
-            return
-        segments = (Segment(push, cfg.push_fingers_m, held), Segment(retreat, cfg.push_fingers_m))
-        yield (self._traj("push", obj, base, segments),)
+        """The push found with the alignment (see inverse_reachable_kinematics), then the retreat."""
+        push = t1.push
+        fingers = self.config.push_fingers_m
+        retreat = self._retreat(base, push.path[-1], {obj: p2}, fingers)
+        yield None if retreat is None else (self._traj("push", obj, base, (push, Segment(retreat, fingers))),)
 
     def plan_base_motion(self, q1: BaseConf, q2: BaseConf) -> Iterator[tuple | None]:
         limit = BASE_LIMIT_M - 0.3
@@ -264,14 +284,26 @@ class TiagoStreams:
         return self._traj("grasp", obj, base, (Segment(approach, cfg.held_fingers_m, held),))
 
     def _align_traj(self, obj: str, align: Alignment, base: BaseConf, q_push_end: np.ndarray) -> ArmTraj | None:
-        solved = self._solve(base, align.T_world_ee, self.world.arm_ik_joints, q_push_end)
+        """Alignment configuration (arm IK from the push end), the push, and the approach."""
+        cfg, w = self.config, self.world
+        solved = self._solve(base, align.T_world_ee, w.arm_ik_joints, q_push_end)
         if solved is None:
             return None
-        fingers = self.config.push_fingers_m
-        approach = self._approach(base, solved[1], align.T_world_ee, {obj: align.start}, fingers)
+        q_align = solved[1]
+        p1, p2 = align.start.p_world, align.goal.p_world
+        n_steps = push_step_count(np.linalg.norm(p2 - p1), q_push_end - q_align, cfg.push_speed_mps)
+        if n_steps > MAX_PUSH_STEPS:
+            return None
+        push = joint_interpolation(q_align, q_push_end, n_steps)
+        held = (obj, np.linalg.inv(align.T_world_ee) @ align.start.T_world_obj)
+        if self._push_deviation(base, push) > cfg.max_push_deviation_m or not all(
+            w.robot_ok(base, q, cfg.push_fingers_m, held=held, held_on_table=True) for q in push
+        ):
+            return None
+        approach = self._approach(base, q_align, align.T_world_ee, {obj: align.start}, cfg.push_fingers_m)
         if approach is None:
             return None
-        return self._traj("align", obj, base, (Segment(approach, fingers),), push_end=q_push_end)
+        return self._traj("align", obj, base, (Segment(approach, cfg.push_fingers_m),), Segment(push, cfg.push_fingers_m, held))
 
     def _push_deviation(self, base: BaseConf, push: np.ndarray) -> float:
         """Largest distance [m] of the ee from the straight line between its ends along `push`."""
@@ -281,7 +313,7 @@ class TiagoStreams:
         s = np.clip((p - p[0]) @ chord / max(chord @ chord, 1e-12), 0.0, 1.0)
         return float(np.max(np.linalg.norm(p - (p[0] + s[:, None] * chord), axis=1)))
 
-    def _traj(self, kind: str, obj: str, base: BaseConf, segments: tuple[Segment, ...], push_end=None) -> ArmTraj:
+    def _traj(self, kind: str, obj: str, base: BaseConf, segments: tuple[Segment, ...], push=None) -> ArmTraj:
         """An ArmTraj with the xy bounds swept by the arm links (for quick collision-test rejects)."""
         w = self.world
         lo, hi = np.full(2, np.inf), np.full(2, -np.inf)
@@ -290,7 +322,7 @@ class TiagoStreams:
                 w.checker.update(w.qpos(base, q, seg.fingers_m))
                 xy = w.checker.data.geom_xpos[w.arm_geom_ids, :2]
                 lo, hi = np.minimum(lo, xy.min(axis=0)), np.maximum(hi, xy.max(axis=0))
-        return ArmTraj(kind, obj, base, segments, np.stack([lo, hi]), push_end)
+        return ArmTraj(kind, obj, base, segments, np.stack([lo, hi]), push)
 
 
 def table_corner_routes(center_xy, size_xy, clearance_m: float) -> list[np.ndarray]:
@@ -305,7 +337,7 @@ def table_corner_routes(center_xy, size_xy, clearance_m: float) -> list[np.ndarr
 
 
 STREAM_METHODS = (
-    "sample_pose", "sample_grasp", "sample_align", "inverse_kinematics", "inverse_kinematics_at_base",
+    "sample_pose", "sample_push_goal", "sample_grasp", "sample_align", "inverse_kinematics", "inverse_kinematics_at_base",
     "inverse_reachable_kinematics", "plan_push_motion", "plan_base_motion", "test_cfree_pose_pose",
     "test_cfree_traj_pose",
 )

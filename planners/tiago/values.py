@@ -75,8 +75,7 @@ class ArmTraj:
     base: BaseConf
     segments: tuple[Segment, ...]
     swept_xy: np.ndarray  # (2, 2): xy bounds [m] of the arm links along the motion
-    push_end: np.ndarray | None = None  # "align" only: the arm configuration that would put the block
-    # at the push goal if it were attached, solved together with the alignment
+    push: Segment | None = None  # "align" only: the scripted push from the alignment, found with it
 
     @property
     def q_end(self) -> np.ndarray:

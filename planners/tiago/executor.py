@@ -1,0 +1,206 @@
+"""Run a solved plan in MuJoCo (C) on the scene's dynamics model.
+
+Every skill drives position servos at the 20 Hz control rate (10 physics steps of 5 ms each):
+- move_base: the torso to its driving height, then the base servos along the planned
+  turn-in-place / straight-drive path at bounded speeds, then the torso to the goal's height;
+- pick / place: the arm along the planned path to the grasp, the fingers close (a real finger grasp:
+  friction holds the block) or open, and the arm back home;
+- align: the arm to the pre-push configuration beside the block (fingers at the push opening);
+- push: a PushSkill (default ScriptedPush, open loop), then the planned retreat home.
+Each push's outcome (the block within 5 cm of its goal and inside the region) is recorded.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+import mujoco
+import numpy as np
+
+from models.robot import ARM_JOINTS, BASE_JOINTS, FINGER_JOINTS, TORSO_JOINT
+from models.scene import Scene
+from planners.geometry.frames import wrap_angle
+from planners.geometry.push_motion import CONTROL_HZ, MAX_DQ_RAD
+from planners.plan import Plan, Step
+from planners.tiago.skills import PushRequest, PushSkill, ScriptedPush
+from planners.tiago.values import ArmTraj, BaseTraj
+from planners.tiago.world import FINGERS_OPEN_M
+
+PUSH_SUCCESS_RADIUS_M = 0.05
+
+
+@dataclass(frozen=True)
+class ExecutionConfig:
+    base_speed_mps: float = 0.4
+    base_turn_rps: float = 1.0  # [rad/s]
+    arm_step_rad: float = 0.05  # largest arm joint target change per control step (1 rad/s)
+    torso_speed_mps: float = 0.1
+    settle_steps: int = 10
+    grip_steps: int = 20  # closing or opening the fingers [control steps]
+
+
+@dataclass
+class PushOutcome:
+    obj: str
+    p_world_goal: np.ndarray
+    p_world_final: np.ndarray
+    error_m: float
+    in_region: bool  # the block's centre ends inside the goal region
+    goal_in_region: bool  # False for a stop on the table on the way
+    qpos_start: np.ndarray  # after align: where a learned push would start
+    ctrl_start: np.ndarray
+    steps: int
+
+    @property
+    def success(self) -> bool:
+        """Within 5 cm of the requested goal, and inside the region when the goal is."""
+        return self.error_m < PUSH_SUCCESS_RADIUS_M and (self.in_region or not self.goal_in_region)
+
+
+@dataclass
+class ExecutionResult:
+    skills: list[str] = field(default_factory=list)
+    pushes: list[PushOutcome] = field(default_factory=list)
+    blocks_in_region: dict[str, bool] = field(default_factory=dict)
+    control_steps: int = 0
+
+    @property
+    def task_success(self) -> bool:
+        return bool(self.blocks_in_region) and all(self.blocks_in_region.values())
+
+
+class Executor:
+    def __init__(self, scene: Scene, config: ExecutionConfig = ExecutionConfig(), push_skill: Callable[[], PushSkill] = ScriptedPush):
+        self.scene = scene
+        self.config = config
+        self.push_skill = push_skill
+        self.model = scene.model()
+        self.data = mujoco.MjData(self.model)
+        m = self.model
+        self.n_substeps = max(1, round(1.0 / CONTROL_HZ / m.opt.timestep))
+        self.act_base = np.array([m.actuator(j).id for j in BASE_JOINTS])
+        self.act_torso = m.actuator(TORSO_JOINT).id
+        self.act_arm = np.array([m.actuator(j).id for j in ARM_JOINTS])
+        self.act_fingers = np.array([m.actuator(j).id for j in FINGER_JOINTS])
+        self.arm_range = m.actuator_ctrlrange[self.act_arm].copy()
+        self.obj_adr = {o.name: int(m.joint(f"{o.name}_joint").qposadr[0]) for o in scene.objects}
+
+    def run(self, plan: Plan) -> ExecutionResult:
+        """Reset to the scene's initial state and execute every step of `plan`."""
+        mujoco.mj_resetDataKeyframe(self.model, self.data, self.model.key("init").id)
+        mujoco.mj_forward(self.model, self.data)
+        result = ExecutionResult()
+        for step in plan.steps:
+            getattr(self, f"_{step.name}")(step, result)
+            result.skills.append(step.name)
+        for obj in self.scene.objects:
+            result.blocks_in_region[obj.name] = self._in_region(obj.name)
+        return result
+
+    # -- skills ------------------------------------------------------------------------------
+    def _move_base(self, step: Step, result: ExecutionResult) -> None:
+        traj: BaseTraj = step.args["t"]
+        cfg = self.config
+        self._torso_to(traj.torso_drive, result)
+        yaw0 = self.data.ctrl[self.act_base[2]]
+        for target in _timed(traj.path, cfg.base_speed_mps / CONTROL_HZ, cfg.base_turn_rps / CONTROL_HZ):
+            # keep the yaw servo target continuous with the current one (the path may wrap)
+            yaw = yaw0 + wrap_angle(target[2] - yaw0)
+            self.data.ctrl[self.act_base] = (target[0], target[1], yaw)
+            yaw0 = yaw
+            self._control_step(result)
+        self._torso_to(traj.goal.torso, result)
+        self._settle(result)
+
+    def _pick(self, step: Step, result: ExecutionResult) -> None:
+        path = step.args["t"].segments[0].path
+        self._fingers(FINGERS_OPEN_M, result, wait=False)
+        self._arm_along(path, result)
+        self._fingers(0.0, result)
+        self._arm_along(path[::-1], result)
+
+    def _place(self, step: Step, result: ExecutionResult) -> None:
+        path = step.args["t"].segments[0].path
+        self._arm_along(path, result)
+        self._fingers(FINGERS_OPEN_M, result)
+        self._arm_along(path[::-1], result)
+
+    def _align(self, step: Step, result: ExecutionResult) -> None:
+        seg = step.args["t"].segments[0]
+        self._fingers(seg.fingers_m, result)
+        self._arm_along(seg.path, result)
+        self._settle(result)
+
+    def _push(self, step: Step, result: ExecutionResult) -> None:
+        traj: ArmTraj = step.args["t2"]
+        push, retreat = traj.segments
+        goal = step.args["p2"].p_world
+        request = PushRequest(traj.obj, goal.copy(), push.path)
+        qpos_start, ctrl_start = self.data.qpos.copy(), self.data.ctrl.copy()
+        skill = self.push_skill()
+        skill.start(self.model, self.data, request)
+        n = 0
+        while n < request.max_steps:
+            action = skill.act(self.model, self.data)
+            if action is None:
+                break
+            ctrl = self.data.ctrl[self.act_arm] + np.clip(action, -1.0, 1.0) * MAX_DQ_RAD
+            self.data.ctrl[self.act_arm] = np.clip(ctrl, self.arm_range[:, 0], self.arm_range[:, 1])
+            self._control_step(result)
+            n += 1
+        self._settle(result)
+        p_final = self._obj_pos(traj.obj)
+        result.pushes.append(PushOutcome(
+            traj.obj, goal.copy(), p_final, float(np.linalg.norm(p_final[:2] - goal[:2])),
+            self._in_region(traj.obj), self.scene.region.contains_xy(goal[:2]), qpos_start, ctrl_start, n,
+        ))
+        self._arm_along(retreat.path, result)
+
+    # -- servo helpers -----------------------------------------------------------------------
+    def _control_step(self, result: ExecutionResult) -> None:
+        mujoco.mj_step(self.model, self.data, nstep=self.n_substeps)
+        result.control_steps += 1
+
+    def _settle(self, result: ExecutionResult) -> None:
+        for _ in range(self.config.settle_steps):
+            self._control_step(result)
+
+    def _arm_along(self, path: np.ndarray, result: ExecutionResult) -> None:
+        """Arm targets along `path`, starting from the current targets, at most arm_step_rad per step."""
+        current = self.data.ctrl[self.act_arm].copy()
+        waypoints = np.vstack([current, path])
+        for a, b in zip(waypoints[:-1], waypoints[1:]):
+            n = max(1, int(np.ceil(np.max(np.abs(b - a)) / self.config.arm_step_rad)))
+            for s in np.linspace(0.0, 1.0, n + 1)[1:]:
+                self.data.ctrl[self.act_arm] = a + s * (b - a)
+                self._control_step(result)
+
+    def _fingers(self, opening_m: float, result: ExecutionResult, wait: bool = True) -> None:
+        self.data.ctrl[self.act_fingers] = opening_m
+        for _ in range(self.config.grip_steps if wait else 0):
+            self._control_step(result)
+
+    def _torso_to(self, height_m: float, result: ExecutionResult) -> None:
+        start = float(self.data.ctrl[self.act_torso])
+        n = max(1, int(np.ceil(abs(height_m - start) / (self.config.torso_speed_mps / CONTROL_HZ))))
+        for s in np.linspace(0.0, 1.0, n + 1)[1:]:
+            self.data.ctrl[self.act_torso] = start + s * (height_m - start)
+            self._control_step(result)
+
+    def _obj_pos(self, name: str) -> np.ndarray:
+        adr = self.obj_adr[name]
+        return self.data.qpos[adr:adr + 3].copy()
+
+    def _in_region(self, name: str) -> bool:
+        p = self._obj_pos(name)
+        return bool(self.scene.region.contains_xy(p[:2]) and p[2] > self.scene.table.top_z)
+
+
+def _timed(path: np.ndarray, max_step_m: float, max_step_rad: float) -> list[np.ndarray]:
+    """Resample a base path so that each control step moves at most the given amounts."""
+    out = []
+    for a, b in zip(path[:-1], path[1:]):
+        n = max(1, int(np.ceil(max(np.linalg.norm(b[:2] - a[:2]) / max_step_m, abs(b[2] - a[2]) / max_step_rad))))
+        out += [a + s * (b - a) for s in np.linspace(0.0, 1.0, n + 1)[1:]]
+    return out
