@@ -141,14 +141,16 @@ def _memory_probe(args) -> dict:
     dataset = load_dataset(config.data, config.algo.needs_next_obs)
     progs = programs(config, dataset.action_dim)
     runners = progs.init_runners(seed_keys(config), spec_of(dataset))
+    epoch = progs.epoch.lower(runners, dataset.data).compile()
     for _ in range(2):
-        runners, metrics = progs.epoch(runners, dataset.data)
+        runners, metrics = epoch(runners, dataset.data)
     jax.block_until_ready(metrics)
-    stats = jax.devices()[0].memory_stats() or {}
+    stats = jax.devices()[0].memory_stats() or {}  # empty on CPU
     gib = lambda n: round(n / 2**30, 3)
     return {"algo": args.memory_probe, "seeds": args.probe_seeds, "transitions": dataset.transitions,
             "dataset_gib": gib(sum(x.nbytes for x in jax.tree.leaves(dataset.data))),
             "train_state_gib": gib(sum(x.nbytes for x in jax.tree.leaves(runners))),
+            "epoch_temp_gib": gib(epoch.memory_analysis().temp_size_in_bytes),
             "peak_gib": gib(stats["peak_bytes_in_use"]) if "peak_bytes_in_use" in stats else None}
 
 
@@ -171,10 +173,11 @@ def _markdown(report: dict) -> str:
         lines.append(f"| {r['algo']} | {r['seeds']} | {r['steps_per_s']:.0f} | {r['steps_per_s_per_seed']:.0f} | "
                      f"{r['vs_robomimic']} | {r['epoch_s']} | {r['compile_and_first_epoch_s']} |")
     if report["memory"]:
-        lines += ["", "| learner | seeds | transitions | dataset [GiB] | train state [GiB] | peak [GiB] |",
-                  "|---|---|---|---|---|---|"]
+        lines += ["", "| learner | seeds | transitions | dataset [GiB] | train state [GiB] | "
+                  "epoch temporaries [GiB] | peak in use [GiB] |", "|---|---|---|---|---|---|---|"]
         lines += [f"| {m['algo']} | {m['seeds']} | {m['transitions']} | {m['dataset_gib']} | "
-                  f"{m['train_state_gib']} | {m['peak_gib']} |" for m in report["memory"]]
+                  f"{m['train_state_gib']} | {m['epoch_temp_gib']} | {m['peak_gib']} |"
+                  for m in report["memory"]]
     hours = report["sweep_hours"]
     lines += ["", "Experiment 1 training sweep (3 sizes × 20 seeds × 2000 epochs per learner) at these rates: "
               + ", ".join(f"{k} {v} h" for k, v in sorted(hours.items()))]

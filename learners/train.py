@@ -62,7 +62,7 @@ def make_epoch(learner: Learner, steps_per_epoch: int, valid_batches: int):
             k_batch, k_eval = jax.random.split(k)
             return learner.evaluate(state, learner.sample(k_batch, data, data.valid_idx), k_eval)
 
-        return jax.vmap(one)(jax.random.split(key, valid_batches))
+        return jax.lax.map(one, jax.random.split(key, valid_batches))  # one batch in memory at a time
 
     def epoch(runner: Runner, data: Data):
         runner, train = jax.lax.scan(lambda r, _: step(r, data), runner, None, steps_per_epoch)
