@@ -21,7 +21,9 @@ from pathlib import Path
 import jax
 import numpy as np
 
-from learners import default_config, load_dataset, seed_keys, with_overrides, write_synthetic
+from learners import (DataConfig, Dataset, default_config, load_dataset, seed_keys, with_overrides,
+                      write_synthetic)
+from learners.registry import config_class
 from learners.train import programs, spec_of
 
 # robomimic 0.3.0 (PyTorch), paper MG settings, one H200 (facts.md §H) [gradient steps/s].
@@ -50,8 +52,10 @@ def main() -> None:
     data_dir = Path(args.data_dir)
     data_dir.mkdir(parents=True, exist_ok=True)
     data = _dataset(data_dir, scale["demos"])
-    rows = [_throughput(args, algo, data, seeds, scale["epochs"])
-            for algo in args.algos for seeds in scale["seeds"]]
+    rows = []
+    for algo in args.algos:
+        dataset = load_dataset(DataConfig(data), config_class(algo).needs_next_obs)
+        rows += [_throughput(args, algo, data, dataset, seeds, scale["epochs"]) for seeds in scale["seeds"]]
     memory = [] if args.no_memory else [
         _memory(args, algo, _dataset(data_dir, scale["memory_demos"]), scale["memory_seeds"])
         for algo in args.algos]
@@ -68,7 +72,7 @@ def main() -> None:
 def _parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     p.add_argument("--tiny", action="store_true", help="toy sizes, runs in about a minute on a CPU")
-    p.add_argument("--algos", nargs="+", default=["bc-rnn", "bcq"])
+    p.add_argument("--algos", nargs="+", choices=["bc-rnn", "bcq"], default=["bc-rnn", "bcq"])
     p.add_argument("--data-dir", default="/tmp/mjx_tamp_bench", help="synthetic datasets (reused)")
     p.add_argument("--out", help="also write the JSON report here")
     p.add_argument("--no-memory", action="store_true", help="skip the 10k-demo memory measurement")
@@ -99,9 +103,9 @@ def _config(args, algo: str, data: str, seeds: int):
     return with_overrides(config, overrides)
 
 
-def _throughput(args, algo: str, data: str, seeds: int, epochs: int) -> dict:
-    config = _config(args, algo, data, seeds)
-    dataset = load_dataset(config.data, config.algo.needs_next_obs)
+def _throughput(args, algo: str, path: str, dataset: Dataset, seeds: int, epochs: int) -> dict:
+    """Aggregate gradient steps/s of `seeds` seeds on `dataset` (loaded from `path`)."""
+    config = _config(args, algo, path, seeds)
     progs = programs(config, dataset.action_dim)
     runners = progs.init_runners(seed_keys(config), spec_of(dataset))
     tic = time.perf_counter()
@@ -167,11 +171,11 @@ def _sweep_hours(rows: list[dict]) -> dict:
 def _markdown(report: dict) -> str:
     lines = [f"Device: {report['device']} ({report['backend']}), jax {report['jax']}, "
              f"matmul precision {report['matmul_precision']}", "",
-             "| learner | seeds | aggregate steps/s | per seed | × robomimic (H200) | epoch [s] | compile + 1st epoch [s] |",
-             "|---|---|---|---|---|---|---|"]
+             "| learner | seeds | aggregate steps/s | per seed | × robomimic (H200) | epoch [s] "
+             "| compile + 1st epoch [s] |", "|---|---|---|---|---|---|---|"]
     for r in report["throughput"]:
-        lines.append(f"| {r['algo']} | {r['seeds']} | {r['steps_per_s']:.0f} | {r['steps_per_s_per_seed']:.0f} | "
-                     f"{r['vs_robomimic']} | {r['epoch_s']} | {r['compile_and_first_epoch_s']} |")
+        lines.append(f"| {r['algo']} | {r['seeds']} | {r['steps_per_s']:.0f} | {r['steps_per_s_per_seed']:.0f} "
+                     f"| {r['vs_robomimic']} | {r['epoch_s']} | {r['compile_and_first_epoch_s']} |")
     if report["memory"]:
         lines += ["", "| learner | seeds | transitions | dataset [GiB] | train state [GiB] | "
                   "epoch temporaries [GiB] | peak in use [GiB] |", "|---|---|---|---|---|---|---|"]
@@ -179,8 +183,8 @@ def _markdown(report: dict) -> str:
                   f"{m['train_state_gib']} | {m['epoch_temp_gib']} | {m['peak_gib']} |"
                   for m in report["memory"]]
     hours = report["sweep_hours"]
-    lines += ["", "Experiment 1 training sweep (3 sizes × 20 seeds × 2000 epochs per learner) at these rates: "
-              + ", ".join(f"{k} {v} h" for k, v in sorted(hours.items()))]
+    lines += ["", "Experiment 1 training sweep (3 sizes × 20 seeds × 2000 epochs per learner) at these "
+              "rates: " + ", ".join(f"{k} {v} h" for k, v in sorted(hours.items()))]
     return "\n".join(lines)
 
 

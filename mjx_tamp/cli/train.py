@@ -11,8 +11,10 @@ import argparse
 import dataclasses
 import json
 import sys
+from pathlib import Path
 
-from learners import ALGORITHMS, LearnerError, NonFiniteLossError, TrainConfig, default_config, fit, with_overrides
+from learners import (ALGORITHMS, LearnerError, NonFiniteLossError, TrainConfig, default_config, fit,
+                      with_overrides)
 from mjx_tamp.cli.output import add_json_flag, emit
 
 _DEFAULTS = {f.name: f.default for f in dataclasses.fields(TrainConfig)}
@@ -42,8 +44,8 @@ def register(subparsers) -> None:
 def run(args) -> int:
     try:
         config = with_overrides(
-            default_config(args.algo, args.data, seeds=args.seeds, epochs=args.epochs, seed=args.seed,
-                           checkpoint_every=args.checkpoint_every),
+            default_config(args.algo, str(Path(args.data).resolve()), seeds=args.seeds,
+                           epochs=args.epochs, seed=args.seed, checkpoint_every=args.checkpoint_every),
             _overrides(args))
         result = fit(config, args.out, progress=not args.no_progress)
     except NonFiniteLossError as err:

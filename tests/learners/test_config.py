@@ -10,7 +10,8 @@ from learners.config import from_json, to_json
 
 def test_defaults_are_robomimic_mg_settings():
     rnn = BCRNNConfig()
-    assert (rnn.hidden_dim, rnn.num_layers, rnn.seq_len, rnn.learning_rate, rnn.batch_size) == (400, 2, 10, 1e-4, 100)
+    assert (rnn.hidden_dim, rnn.num_layers, rnn.seq_len) == (400, 2, 10)
+    assert (rnn.learning_rate, rnn.batch_size) == (1e-4, 100)
     bcq = BCQConfig()
     assert bcq.critic_layers == bcq.vae_layers == bcq.actor_layers == (300, 400)
     assert (bcq.critic_ensemble, bcq.ensemble_weight, bcq.discount, bcq.target_tau) == (2, 0.75, 0.99, 5e-3)

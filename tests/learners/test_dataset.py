@@ -76,7 +76,8 @@ def _set(path, key, value):
 
 
 BROKEN = {
-    "wrong width": (lambda f: _set(f["data/demo_0/obs"], "object_pos", np.zeros((f["data/demo_0"].attrs["num_samples"], 2), np.float32)), "shape"),
+    "wrong width": (lambda f: _set(f["data/demo_0/obs"], "object_pos",
+                                   np.zeros((f["data/demo_0"].attrs["num_samples"], 2), np.float32)), "shape"),
     "wrong length": (lambda f: _set(f["data/demo_1"], "actions", np.zeros((3, 7), np.float32)), "shape"),
     "empty demo": (lambda f: f["data/demo_2"].attrs.__setitem__("num_samples", 0), "empty"),
     "NaN": (lambda f: f["data/demo_3/actions"].__setitem__((0, 0), np.nan), "NaN"),
