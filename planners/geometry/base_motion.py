@@ -9,6 +9,7 @@ returns a converted path only when every state of it is valid.
 
 from __future__ import annotations
 
+import time
 from collections.abc import Callable, Sequence
 
 import numpy as np
@@ -21,7 +22,6 @@ from planners.geometry.frames import wrap_angle
 LINEAR_STEP_M = 0.02
 ANGULAR_STEP_RAD = 0.05
 MIN_DRIVE_M = 1e-4
-RRT_CHECK_STEP_M = 0.05  # edge checks while sampling; the converted path is checked every LINEAR_STEP_M
 
 
 def _turn(x: float, y: float, yaw_from: float, yaw_to: float) -> np.ndarray:
@@ -104,21 +104,27 @@ def plan_base_path(
     setup = og.SimpleSetup(space)
     setup.setStateValidityChecker(lambda s: bool(is_valid(np.array([s.getX(), s.getY(), s.getYaw()]))))
     extent = float(np.hypot(bounds_xy[0][1] - bounds_xy[0][0], bounds_xy[1][1] - bounds_xy[1][0]))
-    setup.getSpaceInformation().setStateValidityCheckingResolution(RRT_CHECK_STEP_M / extent)
+    setup.getSpaceInformation().setStateValidityCheckingResolution(LINEAR_STEP_M / extent)
     s, g = space.allocState(), space.allocState()
     for state, value in ((s, start), (g, goal)):
         state.setX(float(value[0]))
         state.setY(float(value[1]))
-        state.setYaw(float(value[2]))
+        state.setYaw(wrap_angle(float(value[2])))  # SE(2) states keep yaw in [-pi, pi)
     setup.setStartAndGoalStates(s, g)
     setup.setPlanner(og.RRTConnect(setup.getSpaceInformation()))
-    if not setup.solve(time_limit_s) or not setup.haveExactSolutionPath():
-        return None
-    setup.simplifySolution(0.25 * time_limit_s)
-    solution = setup.getSolutionPath()
-    waypoints = np.array([
-        [solution.getState(k).getX(), solution.getState(k).getY(), solution.getState(k).getYaw()]
-        for k in range(solution.getStateCount())
-    ])
-    path = diff_drive_path(waypoints)
-    return path if all(is_valid(q) for q in path) else None
+    deadline = time.perf_counter() + time_limit_s
+    while (remaining := deadline - time.perf_counter()) > 0:
+        setup.clear()
+        if not setup.solve(remaining) or not setup.haveExactSolutionPath():
+            return None
+        setup.simplifySolution(0.25 * remaining)
+        solution = setup.getSolutionPath()
+        waypoints = np.array([
+            [solution.getState(k).getX(), solution.getState(k).getY(), solution.getState(k).getYaw()]
+            for k in range(solution.getStateCount())
+        ])
+        waypoints[0], waypoints[-1] = start, goal
+        path = diff_drive_path(waypoints)
+        if all(is_valid(q) for q in path):  # the turns and the finer steps may still graze an obstacle
+            return path
+    return None

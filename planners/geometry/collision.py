@@ -1,10 +1,11 @@
 """Collision checking in MuJoCo on an explicit set of geom pairs.
 
-`planning_model(mjcf, pairs)` compiles a copy of a scene whose only contacts are the given geom
-pairs, with zero margin, so `mj_collision` reports exactly the penetrations among them; the qpos layout
-is the scene's. Geoms without a name are named "<body>_geom<k>" (k: index within the body) first, so
-pairs can refer to them. `CollisionChecker` runs kinematics + collision for a qpos and reports
-penetrations deeper than a tolerance, optionally restricted to or excluding some geoms.
+`planning_model(mjcf, pairs, margin_m)` compiles a copy of a scene whose only contacts are the given
+geom pairs, reported by `mj_collision` when closer than `margin_m`; the qpos layout is the scene's.
+Geoms without a name are named "<body>_geom<k>" (k: index within the body) first, so pairs can refer
+to them. `CollisionChecker` runs kinematics + collision for a qpos and reports pairs that penetrate
+deeper than a tolerance, or given pairs that come closer than a clearance; optionally restricted
+to, or excluding, some geoms.
 """
 
 from __future__ import annotations
@@ -17,7 +18,7 @@ import numpy as np
 DEFAULT_TOLERANCE_M = 1e-3  # resting contact (block on table) is not a collision
 
 
-def planning_model(mjcf: str, pairs: Iterable[tuple[str, str]]) -> mujoco.MjModel:
+def planning_model(mjcf: str, pairs: Iterable[tuple[str, str]], margin_m: float = 0.0) -> mujoco.MjModel:
     spec = mujoco.MjSpec.from_string(mjcf)
     for element in list(spec.pairs) + list(spec.excludes):
         spec.delete(element)
@@ -28,7 +29,7 @@ def planning_model(mjcf: str, pairs: Iterable[tuple[str, str]]) -> mujoco.MjMode
             geom.contype = 0
             geom.conaffinity = 0
     for name1, name2 in pairs:
-        spec.add_pair(geomname1=name1, geomname2=name2, condim=1, margin=0.0, gap=0.0)
+        spec.add_pair(geomname1=name1, geomname2=name2, condim=1, margin=margin_m, gap=0.0)
     return spec.compile()
 
 
@@ -54,17 +55,21 @@ class CollisionChecker:
         ignore: frozenset[int] = frozenset(),
         only: frozenset[int] | None = None,
         allowed: frozenset[tuple[int, int]] = frozenset(),
+        keep_clear: frozenset[tuple[int, int]] = frozenset(),
+        clearance_m: float = 0.0,
     ) -> list[tuple[int, int]]:
-        """Geom pairs penetrating deeper than the tolerance at the current kinematics. Contacts with a
-        geom in `ignore` or a pair in `allowed` (ordered low id first) are skipped; with `only`, just
-        contacts involving a geom in `only` count."""
+        """Geom pairs penetrating deeper than the tolerance at the current kinematics, or, for pairs
+        in `keep_clear`, closer than `clearance_m` (at most the model's pair margin). Contacts with
+        a geom in `ignore` or a pair in `allowed` are skipped; with `only`, just contacts involving a
+        geom in `only` count. Pairs are ordered low id first."""
         mujoco.mj_collision(self.model, self.data)
         found = []
         contact = self.data.contact
         for k in range(self.data.ncon):
-            if contact.dist[k] >= -self.tolerance_m:
-                continue
             g1, g2 = sorted((int(contact.geom1[k]), int(contact.geom2[k])))
+            limit = clearance_m if (g1, g2) in keep_clear else -self.tolerance_m
+            if contact.dist[k] >= limit:
+                continue
             if g1 in ignore or g2 in ignore or (g1, g2) in allowed:
                 continue
             if only is not None and g1 not in only and g2 not in only:
@@ -72,5 +77,5 @@ class CollisionChecker:
             found.append((g1, g2))
         return found
 
-    def in_collision(self, ignore=frozenset(), only=None, allowed=frozenset()) -> bool:
-        return bool(self.penetrating_pairs(ignore, only, allowed))
+    def in_collision(self, ignore=frozenset(), only=None, allowed=frozenset(), keep_clear=frozenset(), clearance_m=0.0) -> bool:
+        return bool(self.penetrating_pairs(ignore, only, allowed, keep_clear, clearance_m))

@@ -3,8 +3,11 @@
 Every skill drives position servos at the 20 Hz control rate (10 physics steps of 5 ms each):
 - move_base: the torso to its driving height, then the base servos along the planned
   turn-in-place / straight-drive path at bounded speeds, then the torso to the goal's height;
-- pick / place: the arm along the planned path to the grasp, the fingers close (a real finger grasp:
-  friction holds the block) or open, and the arm back home;
+- pick / place: the arm along the planned path to the grasp, the fingers close or open, and the arm
+  back home. While held, the block is attached to the gripper: after every physics step it is put
+  back at the pose relative to the ee it had when the fingers closed, at rest. (With the scene's
+  4-iteration solver, friction alone lets the block slide out of the fingers when the arm swings it
+  home; the attachment is the documented substitute.)
 - align: the arm to the pre-push configuration beside the block (fingers at the push opening);
 - push: a PushSkill (default ScriptedPush, open loop), then the planned retreat home.
 Each push's outcome (the block within 5 cm of its goal and inside the region) is recorded.
@@ -18,9 +21,9 @@ from dataclasses import dataclass, field
 import mujoco
 import numpy as np
 
-from models.robot import ARM_JOINTS, BASE_JOINTS, FINGER_JOINTS, TORSO_JOINT
+from models.robot import ARM_JOINTS, BASE_JOINTS, EE_SITE, FINGER_JOINTS, TORSO_JOINT
 from models.scene import Scene
-from planners.geometry.frames import wrap_angle
+from planners.geometry.frames import R_from_quat, make_T, wrap_angle
 from planners.geometry.push_motion import CONTROL_HZ, MAX_DQ_RAD
 from planners.plan import Plan, Step
 from planners.tiago.skills import PushRequest, PushSkill, ScriptedPush
@@ -35,6 +38,7 @@ class ExecutionConfig:
     base_speed_mps: float = 0.4
     base_turn_rps: float = 1.0  # [rad/s]
     arm_step_rad: float = 0.05  # largest arm joint target change per control step (1 rad/s)
+    contact_step_rad: float = 0.01  # the same near a block (0.2 rad/s)
     torso_speed_mps: float = 0.1
     settle_steps: int = 10
     grip_steps: int = 20  # closing or opening the fingers [control steps]
@@ -85,11 +89,15 @@ class Executor:
         self.act_fingers = np.array([m.actuator(j).id for j in FINGER_JOINTS])
         self.arm_range = m.actuator_ctrlrange[self.act_arm].copy()
         self.obj_adr = {o.name: int(m.joint(f"{o.name}_joint").qposadr[0]) for o in scene.objects}
+        self.obj_dof = {o.name: int(m.joint(f"{o.name}_joint").dofadr[0]) for o in scene.objects}
+        self.ee_site = m.site(EE_SITE).id
+        self.held: tuple[str, np.ndarray] | None = None  # (block, T_ee_obj) while attached
 
     def run(self, plan: Plan) -> ExecutionResult:
         """Reset to the scene's initial state and execute every step of `plan`."""
         mujoco.mj_resetDataKeyframe(self.model, self.data, self.model.key("init").id)
         mujoco.mj_forward(self.model, self.data)
+        self.held = None
         result = ExecutionResult()
         for step in plan.steps:
             getattr(self, f"_{step.name}")(step, result)
@@ -114,23 +122,24 @@ class Executor:
         self._settle(result)
 
     def _pick(self, step: Step, result: ExecutionResult) -> None:
-        path = step.args["t"].segments[0].path
+        seg = step.args["t"].segments[0]
         self._fingers(FINGERS_OPEN_M, result, wait=False)
-        self._arm_along(path, result)
+        self._approach(seg, result)
         self._fingers(0.0, result)
-        self._arm_along(path[::-1], result)
+        self.held = (step.args["o"], np.linalg.inv(self._T_world_ee()) @ self._T_world_obj(step.args["o"]))
+        self._withdraw(seg, result)
 
     def _place(self, step: Step, result: ExecutionResult) -> None:
-        path = step.args["t"].segments[0].path
-        self._arm_along(path, result)
+        seg = step.args["t"].segments[0]
+        self._approach(seg, result)
+        self.held = None
         self._fingers(FINGERS_OPEN_M, result)
-        self._arm_along(path[::-1], result)
+        self._withdraw(seg, result)
 
     def _align(self, step: Step, result: ExecutionResult) -> None:
         seg = step.args["t"].segments[0]
         self._fingers(seg.fingers_m, result)
-        self._arm_along(seg.path, result)
-        self._settle(result)
+        self._approach(seg, result)
 
     def _push(self, step: Step, result: ExecutionResult) -> None:
         traj: ArmTraj = step.args["t2"]
@@ -159,19 +168,57 @@ class Executor:
 
     # -- servo helpers -----------------------------------------------------------------------
     def _control_step(self, result: ExecutionResult) -> None:
-        mujoco.mj_step(self.model, self.data, nstep=self.n_substeps)
+        if self.held is None:
+            mujoco.mj_step(self.model, self.data, nstep=self.n_substeps)
+        else:
+            for _ in range(self.n_substeps):
+                mujoco.mj_step(self.model, self.data)
+                self._attach()
         result.control_steps += 1
+
+    def _attach(self) -> None:
+        name, T_ee_obj = self.held
+        T = self._T_world_ee() @ T_ee_obj
+        adr, dof = self.obj_adr[name], self.obj_dof[name]
+        self.data.qpos[adr:adr + 3] = T[:3, 3]
+        mujoco.mju_mat2Quat(self.data.qpos[adr + 3:adr + 7], T[:3, :3].ravel())
+        self.data.qvel[dof:dof + 6] = 0.0
+        mujoco.mj_kinematics(self.model, self.data)
+
+    def _T_world_ee(self) -> np.ndarray:
+        return make_T(self.data.site_xpos[self.ee_site].copy(), self.data.site_xmat[self.ee_site].reshape(3, 3).copy())
+
+    def _T_world_obj(self, name: str) -> np.ndarray:
+        adr = self.obj_adr[name]
+        return make_T(self.data.qpos[adr:adr + 3].copy(), R_from_quat(self.data.qpos[adr + 3:adr + 7]))
 
     def _settle(self, result: ExecutionResult) -> None:
         for _ in range(self.config.settle_steps):
             self._control_step(result)
 
-    def _arm_along(self, path: np.ndarray, result: ExecutionResult) -> None:
-        """Arm targets along `path`, starting from the current targets, at most arm_step_rad per step."""
+    def _approach(self, seg, result: ExecutionResult) -> None:
+        """Along a segment to its end; the straight last approach slowly, after the arm has settled."""
+        k = len(seg.path) if seg.contact_from is None else seg.contact_from + 1
+        self._arm_along(seg.path[:k], result)
+        self._settle(result)
+        self._arm_along(seg.path[k:], result, self.config.contact_step_rad)
+        self._settle(result)
+
+    def _withdraw(self, seg, result: ExecutionResult) -> None:
+        """Back along a segment: slowly out of contact, then home."""
+        backward = seg.path[::-1]
+        n_contact = 0 if seg.contact_from is None else len(seg.path) - seg.contact_from
+        self._arm_along(backward[:n_contact], result, self.config.contact_step_rad)
+        self._arm_along(backward[n_contact:], result)
+
+    def _arm_along(self, path: np.ndarray, result: ExecutionResult, step_rad: float | None = None) -> None:
+        """Arm targets along `path`, starting from the current targets, at most `step_rad`
+        (default arm_step_rad) per control step."""
+        step_rad = self.config.arm_step_rad if step_rad is None else step_rad
         current = self.data.ctrl[self.act_arm].copy()
         waypoints = np.vstack([current, path])
         for a, b in zip(waypoints[:-1], waypoints[1:]):
-            n = max(1, int(np.ceil(np.max(np.abs(b - a)) / self.config.arm_step_rad)))
+            n = max(1, int(np.ceil(np.max(np.abs(b - a)) / step_rad)))
             for s in np.linspace(0.0, 1.0, n + 1)[1:]:
                 self.data.ctrl[self.act_arm] = a + s * (b - a)
                 self._control_step(result)

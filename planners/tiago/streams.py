@@ -31,7 +31,7 @@ class StreamConfig:
     palm_clearance_m: float = 0.005  # palm above the block's top face (top grasp, downward push)
     max_grasp_width_m: float = 0.08
     held_fingers_m: float = 0.035  # fingers closed on a 7 cm block
-    approach_lift_m: float = 0.10  # pre-grasp / pre-push height above the contact pose
+    approach_lift_m: float = 0.12  # pre-grasp / pre-push height above the contact pose
     push_gap_m: float = 0.01  # fingers behind the block's back face before the push
     push_fingers_m: float = 0.02  # finger opening while aligning and pushing (both fingers on the face)
     push_speed_mps: float = 0.05
@@ -47,6 +47,7 @@ class StreamConfig:
     ik_attempts: int = 12  # base samples per IK stream call
     at_base_calls: int = 2  # calls before the fixed-base IK stream counts as exhausted
     rrt_time_s: float = 0.25
+    transit_clearance_m: float = 0.02  # arm transits keep this far from the block they go for (servo lag)
     base_rrt_time_s: float = 0.5
     corner_clearance_m: float = 0.32  # base centre from the table sides at the corners of routes around it
     traj_check_stride: int = 2  # check every k-th configuration against other blocks
@@ -115,7 +116,7 @@ class TiagoStreams:
             return
         cfg, spec, gripper = self.config, self.world.objects[obj], self.world.gripper
         height = spec.size_m[2]
-        down_height = max(gripper.tip_m + cfg.fingertip_clearance_m, height + cfg.palm_clearance_m - gripper.palm_front_m)
+        down_height = max(gripper.tip_m + cfg.fingertip_clearance_m, height + cfg.palm_clearance_m + gripper.palm_front_m)
         approaches = push_approaches(push_direction(p1.p_world, p2.p_world))
         options = [(approaches[0], down_height, 0.0)]
         # a side push centres the fingers on the block's face, at half its height
@@ -246,7 +247,8 @@ class TiagoStreams:
         return T
 
     def _approach(self, base, q_contact, T_contact, obstacles, fingers_m):
-        """Arm path home -> above the contact pose -> contact pose, or None."""
+        """Arm path home -> above the contact pose -> contact pose, and the row where the straight
+        descent starts; or None."""
         w = self.world
         ok = lambda q: w.robot_ok(base, q, fingers_m, obstacles)  # noqa: E731
         if not ok(q_contact):
@@ -257,8 +259,9 @@ class TiagoStreams:
         descent = interpolate(solved[1], q_contact, JOINT_STEP_RAD)
         if not path_is_valid(ok, descent):
             return None
-        transit = plan_joint_path(ok, w.home_arm, solved[1], w.arm_lower, w.arm_upper, self.config.rrt_time_s, JOINT_STEP_RAD, self._seed())
-        return None if transit is None else np.vstack([transit, descent[1:]])
+        clear = lambda q: w.robot_ok(base, q, fingers_m, obstacles, clearance_m=self.config.transit_clearance_m)  # noqa: E731
+        transit = plan_joint_path(clear, w.home_arm, solved[1], w.arm_lower, w.arm_upper, self.config.rrt_time_s, JOINT_STEP_RAD, self._seed())
+        return None if transit is None else (np.vstack([transit, descent[1:]]), len(transit) - 1)
 
     def _retreat(self, base, q_contact, obstacles, fingers_m):
         """Arm path contact pose -> straight up -> home, or None."""
@@ -279,9 +282,9 @@ class TiagoStreams:
         cfg, w = self.config, self.world
         held = (obj, np.linalg.inv(grasp.T_obj_ee))
         approach = self._approach(base, q_grasp, pose.T_world_obj @ grasp.T_obj_ee, {obj: pose}, FINGERS_OPEN_M)
-        if approach is None or not path_is_valid(lambda q: w.robot_ok(base, q, cfg.held_fingers_m, held=held), approach):
+        if approach is None or not path_is_valid(lambda q: w.robot_ok(base, q, cfg.held_fingers_m, held=held), approach[0]):
             return None
-        return self._traj("grasp", obj, base, (Segment(approach, cfg.held_fingers_m, held),))
+        return self._traj("grasp", obj, base, (Segment(approach[0], cfg.held_fingers_m, held, approach[1]),))
 
     def _align_traj(self, obj: str, align: Alignment, base: BaseConf, q_push_end: np.ndarray) -> ArmTraj | None:
         """Alignment configuration (arm IK from the push end), the push, and the approach."""
@@ -303,7 +306,8 @@ class TiagoStreams:
         approach = self._approach(base, q_align, align.T_world_ee, {obj: align.start}, cfg.push_fingers_m)
         if approach is None:
             return None
-        return self._traj("align", obj, base, (Segment(approach, cfg.push_fingers_m),), Segment(push, cfg.push_fingers_m, held))
+        segment = Segment(approach[0], cfg.push_fingers_m, contact_from=approach[1])
+        return self._traj("align", obj, base, (segment,), Segment(push, cfg.push_fingers_m, held))
 
     def _push_deviation(self, base: BaseConf, push: np.ndarray) -> float:
         """Largest distance [m] of the ee from the straight line between its ends along `push`."""
@@ -320,7 +324,7 @@ class TiagoStreams:
         for seg in segments:
             for q in seg.path:
                 w.checker.update(w.qpos(base, q, seg.fingers_m))
-                xy = w.checker.data.geom_xpos[w.arm_geom_ids, :2]
+                xy = w.checker.data.geom_xpos[list(w.arm_geom_ids), :2]
                 lo, hi = np.minimum(lo, xy.min(axis=0)), np.maximum(hi, xy.max(axis=0))
         return ArmTraj(kind, obj, base, segments, np.stack([lo, hi]), push)
 

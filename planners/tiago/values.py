@@ -52,11 +52,12 @@ class BaseConf:
 @dataclass(frozen=True, eq=False)
 class Segment:
     """Arm joint path (N, 7) at a fixed base, fingers at `fingers_m`, carrying `held` (the block and
-    T_ee_obj) or nothing."""
+    T_ee_obj) or nothing. Rows from `contact_from` on are the straight last approach to a block."""
 
     path: np.ndarray
     fingers_m: float
     held: tuple[str, np.ndarray] | None = None
+    contact_from: int | None = None
 
 
 @dataclass(frozen=True, eq=False)

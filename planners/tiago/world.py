@@ -32,6 +32,7 @@ FINGERS_OPEN_M = 0.045
 BASE_RADIUS_M = 0.27
 BASE_LIMIT_M = 2.5
 PARK_Z_M = -10.0  # parked blocks, spaced along x
+PAIR_MARGIN_M = 0.03  # contacts are reported this far out, so queries can ask for clearance
 
 
 def planning_pairs(object_geoms: tuple[str, ...]) -> list[tuple[str, str]]:
@@ -80,7 +81,7 @@ class TiagoWorld:
         self.scene = scene
         self.objects = {o.name: o for o in scene.objects}
         geom_names = tuple(f"{o.name}_geom" for o in scene.objects)
-        self.model = planning_model(scene.mjcf, planning_pairs(geom_names))
+        self.model = planning_model(scene.mjcf, planning_pairs(geom_names), PAIR_MARGIN_M)
         self.checker = CollisionChecker(self.model)
         self.ik = SiteIk(self.model, EE_SITE, ik_config)
         m = self.model
@@ -95,7 +96,7 @@ class TiagoWorld:
         self.obj_geom = {name: self.checker.geom_id(f"{name}_geom") for name in self.objects}
         self.table_geom = self.checker.geom_id(TABLE_GEOM)
         self.gripper_geoms = frozenset(self.checker.geom_id(g) for g in GRIPPER_GEOMS)
-        self.arm_geom_ids = np.array([self.checker.geom_id(g) for g in ARM_GEOMS])
+        self.arm_geom_ids = tuple(self.checker.geom_id(g) for g in ARM_GEOMS)
         self.ee_site = m.site(EE_SITE).id
         home = m.key("init").qpos
         self.q_init = home.copy()
@@ -142,10 +143,12 @@ class TiagoWorld:
         held: tuple[str, np.ndarray] | None = None,
         only_obj: str | None = None,
         held_on_table: bool = False,
+        clearance_m: float = 0.0,
     ) -> bool:
         """No penetration of the robot (and the block it holds) with the table, itself and the
-        `obstacles` blocks. `held` = (block, T_ee_obj), which may sink into the table when
-        `held_on_table` (a pushed block slides on it); with `only_obj`, only contacts with that block count."""
+        `obstacles` blocks, which it must also stay `clearance_m` away from. `held` = (block,
+        T_ee_obj), which may sink into the table when `held_on_table` (a pushed block slides on it);
+        with `only_obj`, only contacts with that block count."""
         checker = self.checker
         checker.update(self.qpos(base, arm, fingers_m, obstacles))
         allowed = frozenset()
@@ -164,7 +167,10 @@ class TiagoWorld:
         if only_obj is not None:
             only = frozenset({self.obj_geom[only_obj]})
             ignore = ignore | {self.table_geom}
-        return not checker.in_collision(ignore=ignore, only=only, allowed=allowed)
+        keep_clear = frozenset()
+        if clearance_m > 0:
+            keep_clear = frozenset(tuple(sorted((self.obj_geom[n], g))) for n in obstacles for g in self.arm_geom_ids)
+        return not checker.in_collision(ignore, only, allowed, keep_clear, clearance_m)
 
     def base_ok(self, xy_yaw: np.ndarray, torso: float) -> bool:
         """The base with the arm at home, against the table and itself."""

@@ -1,0 +1,34 @@
+from planners.logic import Facts, State, match, simulate
+from planners.pddl import Atom, Literal, load_domain
+
+
+def atom(text: str) -> Atom:
+    pred, *args = text.split()
+    return Atom(pred, tuple(args))
+
+
+def test_match_joins_and_checks_negations():
+    facts = Facts([atom("pose a p1"), atom("pose b p2"), atom("atpose b p2"), atom("cfreeposepose a p1 b p2")])
+    body = [Literal(atom("pose ?o2 ?p2")), Literal(atom("atpose ?o2 ?p2")),
+            Literal(atom("cfreeposepose a p1 ?o2 ?p2"), positive=False)]
+    assert list(match(body, facts)) == []
+    facts.discard(atom("cfreeposepose a p1 b p2"))
+    assert list(match(body, facts)) == [{"?o2": "b", "?p2": "p2"}]
+
+
+def test_derived_unsafe_pose_follows_collision_facts():
+    domain = load_domain()
+    facts = Facts([atom("pose a p1"), atom("pose b p2"), atom("atpose b p2")])
+    state = State(domain, facts)
+    unsafe = Literal(atom("unsafepose a p1"))
+    assert state.holds(unsafe)
+    facts.add(atom("cfreeposepose a p1 b p2"))
+    assert not state.holds(unsafe)
+
+
+def test_simulate_reports_the_first_false_precondition():
+    domain = load_domain()
+    init = Facts([atom("bconf q0"), atom("bconf q1"), atom("atbconf q0"), atom("canmove"), atom("basemotion q0 t q1")])
+    assert simulate(domain, init, [("move_base", ("q0", "q1", "t"))], [Literal(atom("atbconf q1"))]) is None
+    failure = simulate(domain, init, [("move_base", ("q0", "q1", "t"))] * 2, [])
+    assert failure.startswith("step 1") and "atbconf q0" in failure

@@ -1,0 +1,84 @@
+import time
+from collections import Counter
+
+import pytest
+
+from mjx_tamp.errors import PlanningError
+from planners.pddl import Atom, Literal
+from planners.problem import Problem
+from planners.solver import solve
+from tests.planners.conftest import fake_problem
+
+
+def test_one_pushed_block_is_move_align_push():
+    plan = solve(fake_problem(1), budget_s=20)
+    assert plan.solved and plan.skills == ["move_base", "align", "push"]
+    push = plan.steps[-1]
+    assert push.args["t2"] == "push-traj" and push.args["p2"].startswith("goal-obj_0-region")
+
+
+def test_three_blocks_shortest_plan_has_nine_skills():
+    plan = solve(fake_problem(3), budget_s=30)
+    assert plan.solved
+    counts = Counter(plan.skills)
+    assert counts["align"] == counts["push"] == 1 and counts["pick"] == counts["place"] == 2
+    assert len(plan.skills) <= 9
+
+
+def test_failed_streams_are_recorded_and_retried():
+    calls = []
+
+    def flaky_ik(o, p1, p2, a):
+        while True:
+            calls.append(1)
+            yield None if len(calls) < 3 else ("q-ok", "align-traj")
+
+    plan = solve(fake_problem(1, **{"inverse-reachable-kinematics": flaky_ik}), budget_s=20)
+    assert plan.solved and plan.stats.stream_failures["inverse-reachable-kinematics"] == 2
+    assert plan.stats.task_plans >= 3
+
+
+def test_collision_tests_reject_bindings():
+    # a trajectory that collides with the other block's initial pose forces another plan
+    def traj_test(t, o2, p2):
+        return not (t == "align-traj" and p2 == "pinit1")
+
+    plan = solve(fake_problem(2, **{"test-cfree-traj-pose": traj_test}), budget_s=20)
+    assert plan.solved
+    skills = plan.skills
+    assert skills.index("place") < skills.index("align")  # the graspable block moves out of the way first
+
+
+def test_unsolvable_problem_ends_within_budget():
+    def never(o, p, r):
+        while True:
+            yield None
+
+    start = time.perf_counter()
+    plan = solve(fake_problem(1, **{"sample-push-goal": never}), budget_s=2.0)
+    elapsed = time.perf_counter() - start
+    assert not plan.solved and plan.reason.startswith("not solved within budget")
+    assert elapsed < 3.0 and plan.solve_time_s < 3.0
+
+
+def test_structurally_impossible_goal_is_reported_at_once():
+    problem = fake_problem(1)
+    impossible = Problem(problem.domain, problem.streams, problem.stream_fns, problem.values,
+                         tuple(a for a in problem.init if a.pred != "stackable"), problem.goal)
+    plan = solve(impossible, budget_s=10)
+    assert not plan.solved and "no task plan" in plan.reason and plan.solve_time_s < 5
+
+
+@pytest.mark.parametrize("change, message", [
+    (lambda p: dict(init=p.init + (Atom("levitating", ("obj_0",)),)), "levitating"),
+    (lambda p: dict(init=p.init + (Atom("pose", ("ghost", "pinit0")),)), "ghost"),
+    (lambda p: dict(goal=(Literal(Atom("on", ("obj_0",))),)), "arguments"),
+    (lambda p: dict(stream_fns={k: v for k, v in p.stream_fns.items() if k != "sample-align"}), "sample-align"),
+    (lambda p: dict(goal=()), "empty"),
+])
+def test_malformed_problems_raise(change, message):
+    p = fake_problem(1)
+    fields = dict(domain=p.domain, streams=p.streams, stream_fns=p.stream_fns, values=p.values, init=p.init, goal=p.goal)
+    fields.update(change(p))
+    with pytest.raises(PlanningError, match=message):
+        Problem(**fields)
