@@ -22,8 +22,9 @@ from pathlib import Path
 
 from mjx_tamp.errors import PlanningError
 
-# Weighted A* (w = 2) on the FF heuristic with action costs; FF supports derived predicates.
-DEFAULT_SEARCH = "eager_wastar([ff()], w=2)"
+# Lazy weighted A* (w = 3) on the FF heuristic with its preferred operators (FF supports derived
+# predicates). Eager weighted A* without preferred operators took minutes on some optimistic tasks.
+DEFAULT_SEARCH = ("--evaluator", "h=ff()", "--search", "lazy_wastar([h], preferred=[h], w=3)")
 SEARCH_UNSOLVABLE = (11, 12)  # Fast Downward exit codes: unsolvable (incomplete / complete search)
 
 
@@ -89,7 +90,7 @@ _TRANSLATOR = _Translator()
 atexit.register(_TRANSLATOR.close)
 
 
-def find_plan(domain_pddl: str, problem_pddl: str, timeout_s: float, search: str = DEFAULT_SEARCH) -> TaskPlanResult:
+def find_plan(domain_pddl: str, problem_pddl: str, timeout_s: float, search: tuple[str, ...] = DEFAULT_SEARCH) -> TaskPlanResult:
     """Plan with Fast Downward within `timeout_s` [s] of wall-clock time."""
     start = time.perf_counter()
     bin_dir = downward_bin_dir()
@@ -101,7 +102,7 @@ def find_plan(domain_pddl: str, problem_pddl: str, timeout_s: float, search: str
         if status is not None:
             return _finish(status, start, "translator")
         with open(tmp_dir / "task.sas") as sas:
-            search_cmd = [str(bin_dir / "downward"), "--search", search, "--internal-plan-file", "plan.txt"]
+            search_cmd = [str(bin_dir / "downward"), *search, "--internal-plan-file", "plan.txt"]
             status = _run(search_cmd, tmp_dir, start + timeout_s, stdin=sas)
         if status is not None:
             return _finish(status, start, "search")

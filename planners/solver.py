@@ -5,8 +5,8 @@ Loop until the budget is spent:
 2. instantiate streams optimistically: each stream instance on concrete inputs that is not exhausted
    offers one more (optimistic) output, and instances on optimistic inputs chain up to `max_depth`;
    tests on optimistic inputs are assumed to pass;
-3. let Fast Downward plan with the skills and with one action per optimistic instance, costed
-   1 + calls + failures so it prefers concrete values and streams that have not failed; an instance
+3. let Fast Downward plan with the skills and with one action per optimistic instance, whose cost
+   doubles with each failure, so it prefers concrete values and streams that have not failed; an instance
    whose last `dormant_after` calls failed offers nothing until the task planner finds no plan
    without it;
 4. call the streams of that plan in order, binding each optimistic output to the concrete value it
@@ -32,6 +32,7 @@ from planners.problem import Problem, check_problem
 DEFAULT_BUDGET_S = 30.0  # the paper's TAMP budget
 DEFAULT_MAX_DEPTH = 5  # optimistic values built on at most this many optimistic levels
 DEFAULT_DORMANT_AFTER = 1  # failed calls in a row before an instance stops offering outputs
+MAX_COST_DOUBLINGS = 6
 OPTIMISTIC_PREFIX = "opt-"
 
 
@@ -43,13 +44,16 @@ class _Instance:
     inputs: tuple[str, ...]
     calls: int = 0
     failures: int = 0
+    blamed: int = 0  # failures of calls that consumed this instance's outputs
     failures_in_a_row: int = 0
     exhausted: bool = False
     iterator: Any = None
 
     @property
     def cost(self) -> int:
-        return 1 + self.calls + self.failures
+        """Doubles with every failure (a halved estimate of the chance to succeed), plus one per
+        value already produced (another one is needed less) and per failure downstream of them."""
+        return 2 ** min(self.failures, MAX_COST_DOUBLINGS) + (self.calls - self.failures) + self.blamed
 
 
 @dataclass
@@ -184,7 +188,7 @@ class _Search:
         """A failure also counts against the instances that produced the failing call's inputs: a
         sampled value whose consumers fail is a poor value to keep building on."""
         for producer in {id(p): p for p in (self.producers.get(a) for a in inputs) if p is not None}.values():
-            producer.failures += 1
+            producer.blamed += 1
             producer.failures_in_a_row += 1
 
     def wake(self) -> bool:

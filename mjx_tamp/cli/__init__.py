@@ -13,7 +13,7 @@ import sys
 from mjx_tamp.errors import MjxTampError
 
 # Sub-command modules under mjx_tamp.cli, in the order `--help` lists them.
-COMMANDS = ("scene", "train")
+COMMANDS = ("scene", "plan", "instances", "train", "evaluate")
 
 
 def build_parser() -> argparse.ArgumentParser:

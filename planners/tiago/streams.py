@@ -15,7 +15,9 @@ import numpy as np
 from planners.geometry.arm_motion import interpolate, path_is_valid, plan_joint_path
 from planners.geometry.base_motion import plan_base_path
 from planners.geometry.push_motion import MAX_PUSH_STEPS, attached_target, joint_interpolation, push_step_count
-from planners.geometry.samplers import push_alignment, push_approaches, push_direction, sample_placement, top_grasps
+from planners.geometry.samplers import (
+    extent_along, footprint_half_extent, push_alignment, push_approaches, push_direction, sample_placement, top_grasps,
+)
 from planners.tiago.values import Alignment, ArmTraj, BaseConf, BaseTraj, Grasp, ObjPose, Segment
 from planners.tiago.world import BASE_LIMIT_M, FINGERS_OPEN_M, TiagoWorld
 
@@ -42,7 +44,13 @@ class StreamConfig:
     goal_candidates: int = 4  # push goals: the nearest of this many region samples
     stop_distance_m: tuple[float, float] = (0.1, 0.4)  # intermediate push stops on the table, from the block
     sample_tries: int = 50
-    base_reach_m: tuple[float, float] = (0.35, 0.85)  # base centre to ee target, in the plane
+    # ee reach from the base centre in the plane, gripper pointing down / horizontal (measured with IK)
+    reach_down_m: tuple[float, float] = (0.38, 0.80)
+    reach_side_m: tuple[float, float] = (0.30, 0.88)
+    base_tries: int = 30  # base samples per IK attempt before giving up
+    reach_filter_m: tuple[float, float] = (0.40, 0.78)  # the planar reach test of push goals (reliable band)
+    reach_filter_samples: int = 64
+    reach_filter_margin_m: float = 0.02
     base_yaw_noise_rad: float = 0.5
     ik_attempts: int = 12  # base samples per IK stream call
     at_base_calls: int = 2  # calls before the fixed-base IK stream counts as exhausted
@@ -78,31 +86,32 @@ class TiagoStreams:
             yield None if sample is None else (ObjPose(obj, *sample),)
 
     def sample_push_goal(self, obj: str, p1: ObjPose, area: str) -> Iterator[tuple | None]:
-        """Into the region: the nearest of a few uniform samples (short pushes reach and succeed
-        more often); on the table: a stop within push range. The block keeps its yaw (it moves as
-        if attached to the gripper)."""
+        """Into the region: the nearest of a few uniform samples that some base could push to from
+        p1 (short pushes reach and succeed more often); on the table: a stop within push range
+        that can be pushed to and from which the region can. The block keeps its yaw (it moves as if
+        attached to the gripper)."""
         cfg, spec = self.config, self.world.objects[obj]
         center, size, margin = self.areas[area]
-        if area == "region":
-            margin, n_candidates, reach = cfg.goal_margin_m, cfg.goal_candidates, (0.0, np.inf)
-        else:
-            n_candidates, reach = 1, cfg.stop_distance_m
+        into_region = area == "region"
+        n_candidates = cfg.goal_candidates if into_region else 1
         while True:
             candidates = []
             for _ in range(cfg.sample_tries):
-                sample = sample_placement(self.rng, spec.size_m, center, size, self.world.support_z, p1.yaw, margin)
+                if into_region:
+                    sample = sample_placement(self.rng, spec.size_m, center, size, self.world.support_z, p1.yaw, cfg.goal_margin_m)
+                else:
+                    sample = self._sample_stop(spec, p1)
                 if sample is None:
-                    break
-                if reach[0] <= np.linalg.norm(sample[0][:2] - p1.p_world[:2]) <= reach[1]:
-                    candidates.append(sample)
+                    continue
+                goal = ObjPose(obj, *sample)
+                if self._push_reachable(p1, goal) and (into_region or self._region_reachable_from(goal)):
+                    candidates.append(goal)
                     if len(candidates) == n_candidates:
                         break
             if not candidates:
                 yield None
                 continue
-            p, yaw = min(candidates, key=lambda c: np.linalg.norm(c[0][:2] - p1.p_world[:2]))
-            yield (ObjPose(obj, p, yaw),)
-
+            yield (min(candidates, key=lambda g: np.linalg.norm(g.p_world[:2] - p1.p_world[:2])),)
     def sample_grasp(self, obj: str) -> Iterator[tuple]:
         cfg, spec, gripper = self.config, self.world.objects[obj], self.world.gripper
         depth = min(-gripper.palm_front_m - cfg.palm_clearance_m, spec.size_m[2] - gripper.tip_m - cfg.fingertip_clearance_m)
@@ -138,7 +147,8 @@ class TiagoStreams:
     def inverse_kinematics_at_base(self, obj: str, pose: ObjPose, grasp: Grasp, base: BaseConf) -> Iterator[tuple | None]:
         T_grasp = pose.T_world_obj @ grasp.T_obj_ee
         for _ in range(self.config.at_base_calls):
-            if np.linalg.norm(T_grasp[:2, 3] - base.xy_yaw[:2]) > self.config.base_reach_m[1]:
+            r_min, r_max = self._reach(T_grasp)
+            if not r_min <= np.linalg.norm(T_grasp[:2, 3] - base.xy_yaw[:2]) <= r_max:
                 yield None
                 continue
             solved = self._solve(base, T_grasp, self.world.arm_ik_joints, self._random_arm())
@@ -150,8 +160,9 @@ class TiagoStreams:
         then the alignment configuration from there with the arm alone; the push between them is
         checked here too, so that the alignment is only certified when its push is possible."""
         T_end = attached_target(align.T_world_ee, p1.p_world, p2.p_world)
+        start_xy = align.T_world_ee[:2, 3]
         while True:
-            yield self._with_sampled_base(T_end, lambda base, q_end: self._align_traj(obj, align, base, q_end))
+            yield self._with_sampled_base(T_end, lambda base, q_end: self._align_traj(obj, align, base, q_end), start_xy)
 
     def plan_push_motion(self, obj, p1: ObjPose, p2: ObjPose, align: Alignment, base: BaseConf, t1: ArmTraj) -> Iterator[tuple | None]:
         """The push found with the alignment (see inverse_reachable_kinematics), then the retreat."""
@@ -204,13 +215,13 @@ class TiagoStreams:
             return None
         return BaseConf(base.x, base.y, float(q[w.base_adr[2]]), float(q[w.torso_adr])), q[w.arm_adr].copy()
 
-    def _sample_base(self, target_xy: np.ndarray) -> BaseConf | None:
-        """A base facing `target_xy`, in a random direction from it, as close as the table allows
-        (then up to 15 cm farther) within reach."""
+    def _sample_base(self, target_xy: np.ndarray, also_xy: np.ndarray, reach_m: tuple[float, float]) -> BaseConf | None:
+        """A base facing `target_xy` from a random direction, as close as the table allows (then up
+        to 15 cm farther), with `target_xy` and `also_xy` both within `reach_m` of its centre."""
         cfg, w = self.config, self.world
-        r_min, r_max = cfg.base_reach_m
+        r_min, r_max = reach_m
         torso_high = w.torso_range[1]
-        for _ in range(10):
+        for _ in range(cfg.base_tries):
             psi = self.rng.uniform(-np.pi, np.pi)
             u = np.array([np.cos(psi), np.sin(psi)])
             yaw = float(psi + np.pi)
@@ -219,18 +230,20 @@ class TiagoStreams:
                 r += 0.02
             if r > r_max:
                 continue
-            r = self.rng.uniform(r, min(r + 0.15, r_max))
-            xy = target_xy + r * u
-            if not w.base_ok(np.array([*xy, yaw]), torso_high):
+            xy = target_xy + self.rng.uniform(r, min(r + 0.15, r_max)) * u
+            if not (r_min <= np.linalg.norm(also_xy - xy) <= r_max and w.base_ok(np.array([*xy, yaw]), torso_high)):
                 continue
             yaw += float(self.rng.uniform(-1.0, 1.0) * cfg.base_yaw_noise_rad)
             return BaseConf(float(xy[0]), float(xy[1]), yaw, float(self.rng.uniform(*w.torso_range)))
         return None
 
-    def _with_sampled_base(self, T_target: np.ndarray, make_traj):
-        """(BaseConf, ArmTraj) from a base sampled around the target, or None."""
+    def _with_sampled_base(self, T_target: np.ndarray, make_traj, also_xy: np.ndarray | None = None):
+        """(BaseConf, ArmTraj) from a base sampled around the target (within reach of `also_xy`
+        too), or None."""
+        reach = self._reach(T_target)
+        also_xy = T_target[:2, 3] if also_xy is None else also_xy
         for _ in range(self.config.ik_attempts):
-            base = self._sample_base(T_target[:2, 3])
+            base = self._sample_base(T_target[:2, 3], also_xy, reach)
             if base is None:
                 continue
             solved = self._solve(base, T_target, self.world.reach_ik_joints, self.world.home_arm)
@@ -240,6 +253,48 @@ class TiagoStreams:
             if traj is not None:
                 return (solved[0], traj)
         return None
+
+    def _reach(self, T_world_ee: np.ndarray) -> tuple[float, float]:
+        """Horizontal reach band [m] of the ee from the base centre for this gripper orientation."""
+        pointing_down = T_world_ee[2, 2] < -0.5
+        return self.config.reach_down_m if pointing_down else self.config.reach_side_m
+
+    def _sample_stop(self, spec, p1: ObjPose):
+        """A table pose for the block at a push distance from p1, or None."""
+        center, size, margin = self.areas["table"]
+        lo, hi = self.config.stop_distance_m
+        r, psi = self.rng.uniform(lo, hi), self.rng.uniform(-np.pi, np.pi)
+        p = p1.p_world.copy()
+        p[:2] += r * np.array([np.cos(psi), np.sin(psi)])
+        half = 0.5 * np.asarray(size) - margin - footprint_half_extent(spec.size_m, p1.yaw)
+        return (p, p1.yaw) if np.all(np.abs(p[:2] - np.asarray(center)) <= half) else None
+
+    def _push_reachable(self, p1: ObjPose, p2: ObjPose) -> bool:
+        """Whether some base position clear of the table has both ends of the push from p1 to p2
+        within the gripper's reach (a cheap planar test before any IK)."""
+        cfg, w = self.config, self.world
+        spec = w.objects[p1.obj]
+        d = push_direction(p1.p_world, p2.p_world)
+        start = p1.p_world[:2] - d * (extent_along(spec.size_m, p1.yaw, d) + cfg.push_gap_m)
+        end = start + p2.p_world[:2] - p1.p_world[:2]
+        lo, hi = cfg.reach_filter_m
+        r = self.rng.uniform(lo, hi, cfg.reach_filter_samples)
+        psi = self.rng.uniform(-np.pi, np.pi, cfg.reach_filter_samples)
+        bases = end + r[:, None] * np.column_stack([np.cos(psi), np.sin(psi)])
+        to_start = np.linalg.norm(bases - start, axis=1)
+        for b in bases[(to_start >= lo) & (to_start <= hi)]:
+            if w.base_clear_of_table(b, cfg.reach_filter_margin_m):
+                return True
+        return False
+
+    def _region_reachable_from(self, p1: ObjPose) -> bool:
+        center, size, _ = self.areas["region"]
+        spec = self.world.objects[p1.obj]
+        for _ in range(self.config.goal_candidates):
+            sample = sample_placement(self.rng, spec.size_m, center, size, self.world.support_z, p1.yaw, self.config.goal_margin_m)
+            if sample is not None and self._push_reachable(p1, ObjPose(p1.obj, *sample)):
+                return True
+        return False
 
     def _lifted(self, T: np.ndarray) -> np.ndarray:
         T = T.copy()

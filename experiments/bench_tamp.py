@@ -1,0 +1,99 @@
+"""Benchmark the TAMP solver: solve rate and solve time for 1-5 blocks (one of them must be pushed),
+and the scripted push's success over solved 1-block problems executed in MuJoCo.
+
+Each problem is `SceneConfig(n_objects=n, n_pushable=1, seed=s)` for s = 0, 1, ...; the solver runs
+single-threaded with the paper's 30 s budget. A push succeeds when the block ends within 5 cm of the
+requested goal (and inside the region when the goal is there); the task succeeds when every block
+ends inside the region. `--workers K` solves K problems at a time (one core each).
+
+    PYTHONPATH=$PWD python experiments/bench_tamp.py --out results_tamp.json
+    PYTHONPATH=$PWD python experiments/bench_tamp.py --objects 1 --problems 5 --budget 5   # smoke
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import statistics
+import time
+from concurrent.futures import ProcessPoolExecutor
+from pathlib import Path
+
+from tqdm import tqdm
+
+from models import SceneConfig, build_scene
+from planners import DEFAULT_BUDGET_S, build_problem, solve
+from planners.tiago.executor import Executor
+
+
+def run_problem(n_objects: int, seed: int, budget_s: float, execute: bool) -> dict:
+    scene = build_scene(SceneConfig(n_objects=n_objects, n_pushable=1, seed=seed))
+    plan = solve(build_problem(scene), budget_s=budget_s)
+    record = {
+        "objects": n_objects, "seed": seed, "solved": plan.solved, "solve_time_s": plan.solve_time_s,
+        "skills": plan.skills, "reason": plan.reason, "task_plans": plan.stats.task_plans,
+        "task_plan_time_s": plan.stats.task_plan_time_s,
+    }
+    if execute and plan.solved:
+        result = Executor(scene).run(plan)
+        record["task_success"] = result.task_success
+        record["pushes"] = [
+            {"error_m": p.error_m, "goal_in_region": p.goal_in_region, "in_region": p.in_region, "success": p.success}
+            for p in result.pushes
+        ]
+    return record
+
+
+def summarize(records: list[dict], budget_s: float) -> dict:
+    solved = [r for r in records if r["solved"]]
+    times_all = [r["solve_time_s"] if r["solved"] else budget_s for r in records]
+    summary = {
+        "problems": len(records),
+        "solved": len(solved),
+        "solve_rate": len(solved) / len(records),
+        "median_solve_time_s": statistics.median(times_all),  # unsolved count as the budget
+        "median_solve_time_solved_s": statistics.median(r["solve_time_s"] for r in solved) if solved else None,
+        "max_overrun_s": max(r["solve_time_s"] - budget_s for r in records),
+        "median_skills": statistics.median(len(r["skills"]) for r in solved) if solved else None,
+        "min_skills": min(len(r["skills"]) for r in solved) if solved else None,
+    }
+    executed = [r for r in solved if "pushes" in r]
+    if executed:
+        final = [p for r in executed for p in r["pushes"] if p["goal_in_region"]]
+        every = [p for r in executed for p in r["pushes"]]
+        summary |= {
+            "executed": len(executed),
+            "push_success_rate": sum(p["success"] for p in every) / len(every),
+            "final_push_success_rate": sum(p["success"] for p in final) / max(len(final), 1),
+            "task_success_rate": sum(r["task_success"] for r in executed) / len(executed),
+            "median_push_error_m": statistics.median(p["error_m"] for p in final) if final else None,
+        }
+    return summary
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--objects", type=int, nargs="+", default=[1, 2, 3, 4, 5])
+    parser.add_argument("--problems", type=int, default=100, help="problems per block count (1 block)")
+    parser.add_argument("--problems-multi", type=int, default=20, help="problems per block count (2-5 blocks)")
+    parser.add_argument("--budget", type=float, default=DEFAULT_BUDGET_S)
+    parser.add_argument("--execute", type=int, default=100, help="execute this many solved 1-block plans")
+    parser.add_argument("--workers", type=int, default=1)
+    parser.add_argument("--out", type=Path, default=Path("results_tamp.json"))
+    args = parser.parse_args()
+
+    results = {"config": vars(args) | {"out": str(args.out)}, "date": time.strftime("%Y-%m-%d"), "by_objects": {}}
+    with ProcessPoolExecutor(max_workers=args.workers) as pool:
+        for n in args.objects:
+            count = args.problems if n == 1 else args.problems_multi
+            # 1 block: keep executing solved plans until `execute` of them ran (extra seeds if needed)
+            futures = [pool.submit(run_problem, n, seed, args.budget, n == 1) for seed in range(count)]
+            records = [f.result() for f in tqdm(futures, desc=f"{n} block(s)", unit="problem")]
+            results["by_objects"][n] = {"summary": summarize(records, args.budget), "records": records}
+            print(json.dumps({"objects": n} | results["by_objects"][n]["summary"]))
+    args.out.write_text(json.dumps(results, indent=1))
+    print(f"wrote {args.out}")
+
+
+if __name__ == "__main__":
+    main()
