@@ -10,7 +10,8 @@ Loop until the budget is spent:
    whose last `dormant_after` calls failed offers nothing until the task planner finds no plan
    without it;
 4. call the streams of that plan in order, binding each optimistic output to the concrete value it
-   returns; on a failure, record it against the instance and the producers of its inputs, and replan;
+   returns; on a failure, record it against the instance (and, in cost, the producers of its
+   inputs), and replan;
 5. when all succeed, check the plan with the concrete values (collision tests included): done if it
    holds, else replan.
 """
@@ -185,11 +186,10 @@ class _Search:
         return result
 
     def _blame_producers(self, inputs: tuple[str, ...]) -> None:
-        """A failure also counts against the instances that produced the failing call's inputs: a
-        sampled value whose consumers fail is a poor value to keep building on."""
+        """A failure also raises the cost of the instances that produced the failing call's inputs:
+        a sampled value whose consumers fail is a poor value to keep building on."""
         for producer in {id(p): p for p in (self.producers.get(a) for a in inputs) if p is not None}.values():
             producer.blamed += 1
-            producer.failures_in_a_row += 1
 
     def wake(self) -> bool:
         """Let instances that failed offer outputs again; False when none was dormant."""

@@ -30,7 +30,7 @@ def reference_instance(scene: Scene, object_index: int = 0, iterations: int = 30
     obj = scene.objects[object_index]
     p_obj = np.asarray(obj.p_world_init)
     push_dir = _push_direction(obj)
-    p_target = p_obj - push_dir * (0.5 * obj.size_m[0] + FINGER_OUTER_OFFSET_M + STANDOFF_M)
+    p_target = p_obj - push_dir * (_support_m(obj, -push_dir) + FINGER_OUTER_OFFSET_M + STANDOFF_M)
     p_target[2] = scene.table.top_z + EE_HEIGHT_ABOVE_TOP_M
     z_axis = np.array([0.0, 0.0, -1.0])
     R_target = np.column_stack([np.cross(push_dir, z_axis), push_dir, z_axis])
@@ -99,6 +99,13 @@ def _kinematics(model: mujoco.MjModel, data: mujoco.MjData) -> None:
     """Frames and the quantities mj_jacSite needs."""
     mujoco.mj_kinematics(model, data)
     mujoco.mj_comPos(model, data)
+
+
+def _support_m(obj, direction_xy: np.ndarray) -> float:
+    """How far the block's footprint reaches from its centre along a horizontal direction [m]."""
+    c, s = np.cos(obj.yaw_init), np.sin(obj.yaw_init)
+    local = np.array([c * direction_xy[0] + s * direction_xy[1], -s * direction_xy[0] + c * direction_xy[1]])
+    return float(0.5 * obj.size_m[0] * abs(local[0]) + 0.5 * obj.size_m[1] * abs(local[1]))
 
 
 def _push_direction(obj) -> np.ndarray:
