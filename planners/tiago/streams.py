@@ -120,7 +120,8 @@ class TiagoStreams:
             yield (Grasp(obj, grasps[k]),)
 
     def sample_align(self, obj: str, p1: ObjPose, p2: ObjPose) -> Iterator[tuple]:
-        """Pushes with the gripper pointing down or horizontal across the push, each both ways round."""
+        """Pushes with the gripper pointing down, then horizontal across the push (which IK reaches
+        less often), each both ways round."""
         if np.linalg.norm(p2.p_world[:2] - p1.p_world[:2]) < 1e-3:
             return
         cfg, spec, gripper = self.config, self.world.objects[obj], self.world.gripper
@@ -130,7 +131,8 @@ class TiagoStreams:
         options = [(approaches[0], down_height, 0.0)]
         # a side push centres the fingers on the block's face, at half its height
         options += [(a, 0.5 * height, -0.5 * (gripper.tip_m + gripper.finger_back_m)) for a in approaches[1:]]
-        for k in self.rng.permutation(2 * len(options)):
+        order = [*self.rng.permutation(2), *(2 + self.rng.permutation(2 * len(options) - 2))]
+        for k in order:
             approach, ee_height, shift = options[k // 2]
             T = push_alignment(
                 p1.p_world, p1.yaw, p2.p_world, spec.size_m, approach, gripper.finger_radius_m + cfg.push_gap_m,
