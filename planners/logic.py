@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from collections import defaultdict
 from collections.abc import Iterable, Iterator
+from dataclasses import dataclass
 
 from planners.pddl import EQUALITY, Atom, Domain, Literal
 
@@ -117,8 +118,15 @@ def _join(joins, checks, facts: Facts, state, binding):
             yield from _join(rest, checks, facts, state, extended)
 
 
-def simulate(domain: Domain, init: Facts, steps: Iterable[tuple[str, tuple[str, ...]]], goal: Iterable[Literal]) -> str | None:
-    """Apply ground actions from `init`; None when every precondition and the goal hold, else why not."""
+@dataclass(frozen=True)
+class Violation:
+    literal: Literal  # the ground condition that is false
+    message: str
+
+
+def simulate(domain: Domain, init: Facts, steps: Iterable[tuple[str, tuple[str, ...]]], goal: Iterable[Literal]) -> Violation | None:
+    """Apply ground actions from `init`; None when every precondition and the goal hold, else the
+    first false condition."""
     state = State(domain, init.copy())
     for k, (name, args) in enumerate(steps):
         action = domain.action_by_name[name]
@@ -126,12 +134,12 @@ def simulate(domain: Domain, init: Facts, steps: Iterable[tuple[str, tuple[str, 
         for literal in action.precondition:
             ground = Literal(literal.atom.substitute(binding), literal.positive)
             if not state.holds(ground):
-                return f"step {k} ({name} {' '.join(args)}): precondition {ground} is false"
+                return Violation(ground, f"step {k} ({name} {' '.join(args)}): precondition {ground} is false")
         for atom in action.delete:
             state.facts.discard(atom.substitute(binding))
         for atom in action.add:
             state.facts.add(atom.substitute(binding))
     for literal in goal:
         if not state.holds(literal):
-            return f"goal {literal} is false at the end of the plan"
+            return Violation(literal, f"goal {literal} is false at the end of the plan")
     return None

@@ -2,18 +2,19 @@
 
 Loop until the budget is spent:
 1. evaluate every collision test whose inputs are all concrete (tests are cheap: eager);
-2. instantiate streams optimistically: each stream instance on concrete inputs that is not exhausted
-   offers one more (optimistic) output, and instances on optimistic inputs chain up to `max_depth`;
-   tests on optimistic inputs are assumed to pass;
-3. let Fast Downward plan with the skills and with one action per optimistic instance, whose cost
-   doubles with each failure, so it prefers concrete values and streams that have not failed; an instance
-   whose last `dormant_after` calls failed offers nothing until the task planner finds no plan
-   without it;
-4. call the streams of that plan in order, binding each optimistic output to the concrete value it
-   returns; on a failure, record it against the instance (and, in cost, the producers of its
-   inputs), and replan;
+2. instantiate streams optimistically: each stream instance on concrete inputs offers one optimistic
+   output while it may be needed, and instances on optimistic inputs chain up to `max_depth`; tests
+   on optimistic inputs are assumed to pass. An instance offers nothing while its last
+   `dormant_after` calls failed, nor while none of its values has yet been found wanting (a
+   consumer failed on it), until the task planner finds no plan without it;
+3. let Fast Downward plan over concrete and optimistic facts; a ground action costs its own cost plus
+   the costs of the optimistic instances its arguments depend on, and an instance's cost doubles with
+   each failure, so plans prefer concrete values and streams that have not failed;
+4. call the streams the plan depends on, in order, binding each optimistic output to the concrete
+   value returned; on a failure, record it against the instance (and, in cost, against the
+   producers of its inputs), and replan;
 5. when all succeed, check the plan with the concrete values (collision tests included): done if it
-   holds, else replan.
+   holds, else blame the producers of the values in the violated condition and replan.
 """
 
 from __future__ import annotations
@@ -23,10 +24,11 @@ import time
 from dataclasses import dataclass, field
 from typing import Any
 
+from mjx_tamp.errors import PlanningError
 from planners import writer
 from planners.downward import find_plan
 from planners.logic import Facts, match, simulate
-from planners.pddl import Atom, Literal, StreamDecl
+from planners.pddl import Atom, Domain, Literal, StreamDecl
 from planners.plan import Plan, SolveStats, Step
 from planners.problem import Problem, check_problem
 
@@ -50,6 +52,12 @@ class _Instance:
     exhausted: bool = False
     iterator: Any = None
 
+    def offers_more(self, dormant_after: int) -> bool:
+        """Whether to offer another optimistic output: not exhausted, not dormant after failures,
+        and every value produced so far has had a consumer fail (else there is no need for more)."""
+        successes = self.calls - self.failures
+        return not self.exhausted and self.failures_in_a_row < dormant_after and self.blamed >= successes
+
     @property
     def cost(self) -> int:
         """Doubles with every failure (a halved estimate of the chance to succeed), plus one per
@@ -57,12 +65,23 @@ class _Instance:
         return 2 ** min(self.failures, MAX_COST_DOUBLINGS) + (self.calls - self.failures) + self.blamed
 
 
-@dataclass
+@dataclass(frozen=True)
 class _Optimistic:
+    """An optimistic stream instance; `ancestors` indexes it and every instance it depends on."""
+
     decl: StreamDecl
     inputs: tuple[str, ...]
     outputs: tuple[str, ...]
     cost: int
+    ancestors: frozenset[int]
+
+
+@dataclass
+class _OptimisticTask:
+    facts: Facts  # concrete and optimistic
+    instances: list[_Optimistic]
+    producer: dict[str, int]  # optimistic object -> index of its instance
+    assumed: list[Atom]  # test facts assumed on optimistic values
 
 
 @dataclass
@@ -70,6 +89,7 @@ class _Search:
     problem: Problem
     deadline: float
     max_depth: int
+    dormant_after: int
     stats: SolveStats
     values: dict[str, Any] = field(default_factory=dict)
     facts: Facts = field(default_factory=Facts)
@@ -78,15 +98,13 @@ class _Search:
     tests_done: set[tuple] = field(default_factory=set)
     names: itertools.count = field(default_factory=itertools.count)
     last_failure: str = "no stream was called"
-    domain_pddl: str = ""
-    dormant_after: int = 1
 
     def __post_init__(self):
-        self.domain_pddl = writer.render_domain(self.problem.domain, self.problem.streams)
+        self.domain_pddl = writer.render_domain(self.problem.domain)
         self.values.update(self.problem.values)
         for atom in self.problem.init:
             self.facts.add(atom)
-        self.decls = {s.name: s for s in self.problem.streams}
+        self.action_keys = _static_preconditions(self.problem.domain)
 
     # -- streams -----------------------------------------------------------------------------
     def _call(self, decl: StreamDecl, inputs: tuple[str, ...]) -> Any:
@@ -107,17 +125,13 @@ class _Search:
             if out is None:
                 instance.failures += 1
                 instance.failures_in_a_row += 1
-                self._count(self.stats.stream_failures, decl.name, 1)
+                _count(self.stats.stream_failures, decl.name, 1)
             else:
                 instance.failures_in_a_row = 0
             return out
         finally:
-            self._count(self.stats.stream_calls, decl.name, 1)
-            self._count(self.stats.stream_time_s, decl.name, time.perf_counter() - start)
-
-    @staticmethod
-    def _count(table: dict, key: str, amount) -> None:
-        table[key] = table.get(key, 0) + amount
+            _count(self.stats.stream_calls, decl.name, 1)
+            _count(self.stats.stream_time_s, decl.name, time.perf_counter() - start)
 
     def evaluate_tests(self) -> None:
         for decl in self.problem.streams:
@@ -133,16 +147,15 @@ class _Search:
                         self.facts.add(atom.substitute(binding))
 
     # -- optimistic planning -----------------------------------------------------------------
-    def instantiate(self) -> tuple[list[_Optimistic], list[Atom]]:
-        """Optimistic stream instances and the test facts assumed on optimistic values."""
-        reachable = self.facts.copy()
+    def instantiate(self) -> _OptimisticTask:
+        task = _OptimisticTask(self.facts.copy(), [], {}, [])
         depth: dict[str, int] = {}
-        optimistic, assumed, seen = [], [], set()
+        seen = set()
         changed = True
         while changed:
             changed = False
             for decl in self.problem.streams:
-                for binding in list(match(_positive(decl.domain), reachable)):
+                for binding in list(match(_positive(decl.domain), task.facts)):
                     inputs = tuple(binding[v] for v in decl.inputs)
                     if (decl.name, inputs) in seen:
                         continue
@@ -150,74 +163,64 @@ class _Search:
                     level = max((depth.get(a, 0) for a in inputs), default=0)
                     if decl.is_test:
                         if level > 0:
-                            assumed += [a.substitute(binding) for a in decl.certified]
+                            task.assumed += [a.substitute(binding) for a in decl.certified]
                         continue
                     if level >= self.max_depth:
                         continue
                     instance = self.instances.get((decl.name, inputs))
-                    if instance is not None and (instance.exhausted or instance.failures_in_a_row >= self.dormant_after):
+                    if instance is not None and not instance.offers_more(self.dormant_after):
                         continue
+                    index = len(task.instances)
                     outputs = tuple(f"{OPTIMISTIC_PREFIX}{v[1:]}_{next(self.names)}" for v in decl.outputs)
+                    ancestors = frozenset({index}).union(*(task.instances[task.producer[a]].ancestors for a in inputs if a in task.producer))
+                    task.instances.append(_Optimistic(decl, inputs, outputs, instance.cost if instance else 1, ancestors))
                     binding.update(zip(decl.outputs, outputs))
                     for name in outputs:
                         depth[name] = level + 1
+                        task.producer[name] = index
                     for atom in decl.certified:
-                        reachable.add(atom.substitute(binding))
-                    cost = instance.cost if instance is not None else 1
-                    optimistic.append(_Optimistic(decl, inputs, outputs, cost))
+                        task.facts.add(atom.substitute(binding))
                     changed = True
-        return optimistic, assumed
+        return task
 
-    def task_plan(self, optimistic: list[_Optimistic], assumed: list[Atom]):
+    def task_plan(self, task: _OptimisticTask):
         domain = self.problem.domain
-        init = list(self.facts.atoms()) + assumed
         costs = []
-        objects = set(self.values)
-        for inst in optimistic:
-            args = inst.inputs + inst.outputs
-            init.append(Atom(writer.instance_pred(inst.decl), args))
-            costs.append((Atom(writer.cost_function(inst.decl), args), inst.cost))
-            objects.update(inst.outputs)
-        objects -= set(writer.stream_constants(self.problem.streams))
+        for action in domain.actions:
+            for binding in match(self.action_keys[action.name], task.facts):
+                args = tuple(binding[p] for p in action.params)
+                depends = frozenset().union(*(task.instances[task.producer[a]].ancestors for a in args if a in task.producer))
+                costs.append((Atom(writer.cost_function(action), args), action.cost + sum(task.instances[i].cost for i in depends)))
+        init = list(task.facts.atoms()) + task.assumed
+        objects = set(self.values) | set(task.producer)
         problem_pddl = writer.render_problem(domain, objects, init, costs, self.problem.goal)
         result = find_plan(self.domain_pddl, problem_pddl, timeout_s=self.deadline - time.perf_counter())
         self.stats.task_plans += 1
         self.stats.task_plan_time_s += result.time_s
         return result
 
-    def _blame_producers(self, inputs: tuple[str, ...]) -> None:
-        """A failure also raises the cost of the instances that produced the failing call's inputs:
-        a sampled value whose consumers fail is a poor value to keep building on."""
-        for producer in {id(p): p for p in (self.producers.get(a) for a in inputs) if p is not None}.values():
-            producer.blamed += 1
-
-    def wake(self) -> bool:
-        """Let instances that failed offer outputs again; False when none was dormant."""
-        dormant = [i for i in self.instances.values() if not i.exhausted and i.failures_in_a_row >= self.dormant_after]
-        for instance in dormant:
-            instance.failures_in_a_row = 0
-        return bool(dormant)
-
     # -- binding -----------------------------------------------------------------------------
-    def bind(self, stream_steps) -> dict[str, str] | None:
-        """Call the plan's streams in order; the optimistic -> concrete names, or None on a failure."""
+    def bind(self, task: _OptimisticTask, steps) -> dict[str, str] | None:
+        """Call the streams `steps` depend on, producers first; the optimistic -> concrete names,
+        or None on a failure."""
+        needed = frozenset().union(*(task.instances[task.producer[a]].ancestors for _, args in steps for a in args if a in task.producer))
         binding: dict[str, str] = {}
-        for name, args in stream_steps:
+        for index in sorted(needed):
             if time.perf_counter() >= self.deadline:
                 self.last_failure = "budget spent while evaluating streams"
                 return None
-            decl = self.decls[name[len(writer.STREAM_ACTION_PREFIX):]]
-            n_in = len(decl.inputs)
-            inputs = tuple(binding.get(a, a) for a in args[:n_in])
+            opt = task.instances[index]
+            decl = opt.decl
+            inputs = tuple(binding.get(a, a) for a in opt.inputs)
             out = self._call(decl, inputs)
             if out is None:
                 self.last_failure = f"stream {decl.name} failed on {' '.join(inputs)}"
                 self._blame_producers(inputs)
                 return None
             if len(out) != len(decl.outputs):
-                raise ValueError(f"stream {decl.name} returned {len(out)} values for outputs {decl.outputs}")
+                raise PlanningError(f"stream {decl.name} returned {len(out)} values for its outputs {decl.outputs}")
             concrete = {}
-            for var, opt_name, value in zip(decl.outputs, args[n_in:], out):
+            for var, opt_name, value in zip(decl.outputs, opt.outputs, out):
                 real = f"{var[1:]}_{next(self.names)}"
                 self.values[real] = value
                 self.producers[real] = self.instances[(decl.name, inputs)]
@@ -227,6 +230,21 @@ class _Search:
             for atom in decl.certified:
                 self.facts.add(atom.substitute(sub))
         return binding
+
+    def _blame_producers(self, inputs: tuple[str, ...]) -> None:
+        """A failure also raises the cost of the instances that produced the failing call's inputs:
+        a sampled value whose consumers fail is a poor value to keep building on, and they may
+        offer another."""
+        for producer in {id(p): p for p in (self.producers.get(a) for a in inputs) if p is not None}.values():
+            producer.blamed += 1
+
+    def wake(self) -> bool:
+        """Let instances that held back offer outputs again; False when none did."""
+        dormant = [i for i in self.instances.values() if not i.exhausted and not i.offers_more(self.dormant_after)]
+        for instance in dormant:
+            instance.failures_in_a_row = 0
+            instance.blamed = max(instance.blamed, instance.calls - instance.failures)
+        return bool(dormant)
 
 
 def solve(
@@ -239,15 +257,15 @@ def solve(
     check_problem(problem)
     start = time.perf_counter()
     stats = SolveStats()
-    search = _Search(problem, start + budget_s, max_depth, stats, dormant_after=dormant_after)
+    search = _Search(problem, start + budget_s, max_depth, dormant_after, stats)
 
     def not_solved(reason: str) -> Plan:
         return Plan(False, (), time.perf_counter() - start, reason, stats)
 
     while time.perf_counter() < search.deadline:
         search.evaluate_tests()
-        optimistic, assumed = search.instantiate()
-        result = search.task_plan(optimistic, assumed)
+        task = search.instantiate()
+        result = search.task_plan(task)
         if result.status == "unsolvable":
             if search.wake():
                 continue
@@ -256,20 +274,40 @@ def solve(
             return not_solved(f"task planner error: {result.message}")
         if not result.solved:
             break
-        stream_steps = [s for s in result.steps if s[0].startswith(writer.STREAM_ACTION_PREFIX)]
-        skill_steps = [s for s in result.steps if not s[0].startswith(writer.STREAM_ACTION_PREFIX)]
-        binding = search.bind(stream_steps)
+        binding = search.bind(task, result.steps)
         if binding is None:
             continue
         search.evaluate_tests()
-        ground = [(name, tuple(binding.get(a, a) for a in args)) for name, args in skill_steps]
-        failure = simulate(problem.domain, search.facts, ground, problem.goal)
-        if failure is None:
+        ground = [(name, tuple(binding.get(a, a) for a in args)) for name, args in result.steps]
+        violation = simulate(problem.domain, search.facts, ground, problem.goal)
+        if violation is None:
             steps = tuple(_step(problem, search.values, name, args) for name, args in ground)
             return Plan(True, steps, time.perf_counter() - start, "", stats)
         stats.rejected_bindings += 1
-        search.last_failure = f"concrete plan rejected: {failure}"
+        search.last_failure = f"concrete plan rejected: {violation.message}"
+        search._blame_producers(violation.literal.atom.args)
     return not_solved(f"not solved within budget ({budget_s:g} s); last failure: {search.last_failure}")
+
+
+def _static_preconditions(domain: Domain) -> dict[str, list[Literal]]:
+    """Each action's positive preconditions on predicates that no action changes and no axiom
+    derives; they must bind all its parameters (the ground actions and their costs come from them)."""
+    changing = {a.pred for action in domain.actions for a in action.add + action.delete} | set(domain.derived)
+    keys = {}
+    for action in domain.actions:
+        static = [l for l in action.precondition if l.positive and l.atom.pred not in changing]
+        unbound = set(action.params) - {a for l in static for a in l.atom.args}
+        if unbound:
+            raise PlanningError(
+                f"action {action.name}: parameters {sorted(unbound)} appear in no static precondition "
+                "(one certified by a stream or given initially): add one that binds them"
+            )
+        keys[action.name] = static
+    return keys
+
+
+def _count(table: dict, key: str, amount) -> None:
+    table[key] = table.get(key, 0) + amount
 
 
 def _positive(atoms) -> list[Literal]:

@@ -33,12 +33,13 @@
     :inputs (?o ?p ?g)
     :domain (and (Pose ?o ?p) (Grasp ?o ?g))
     :outputs (?q ?t)
-    :certified (and (BConf ?q) (ATraj ?t) (Kin ?o ?p ?g ?q ?t)))
+    :certified (and (BConf ?q) (ATraj ?t) (Kin ?o ?p ?g ?q ?t) (GraspBase ?o ?g ?q)))
 
-  ; the same from a given base configuration (pick and place without moving the base)
+  ; the same from a base configuration sampled for this block and grasp elsewhere (pick and place
+  ; without moving the base)
   (:stream inverse-kinematics-at-base
     :inputs (?o ?p ?g ?q)
-    :domain (and (Pose ?o ?p) (Grasp ?o ?g) (BConf ?q))
+    :domain (and (Pose ?o ?p) (GraspBase ?o ?g ?q))
     :outputs (?t)
     :certified (and (ATraj ?t) (Kin ?o ?p ?g ?q ?t)))
 

@@ -30,5 +30,5 @@ def test_simulate_reports_the_first_false_precondition():
     domain = load_domain()
     init = Facts([atom("bconf q0"), atom("bconf q1"), atom("atbconf q0"), atom("canmove"), atom("basemotion q0 t q1")])
     assert simulate(domain, init, [("move_base", ("q0", "q1", "t"))], [Literal(atom("atbconf q1"))]) is None
-    failure = simulate(domain, init, [("move_base", ("q0", "q1", "t"))] * 2, [])
-    assert failure.startswith("step 1") and "atbconf q0" in failure
+    violation = simulate(domain, init, [("move_base", ("q0", "q1", "t"))] * 2, [])
+    assert violation.message.startswith("step 1") and violation.literal == Literal(atom("atbconf q0"))
