@@ -25,7 +25,8 @@ def test_scripted_push_verdicts_agree_between_backends(known_instances):
     assert cpu.success[0, 0].tolist() == [True, False], "the near goal is reached, the far one is not"
     np.testing.assert_array_equal(mjx.success, cpu.success)
     np.testing.assert_array_equal(mjx.final_success, cpu.final_success)
-    np.testing.assert_allclose(mjx.final_distance_m, cpu.final_distance_m, atol=0.01)
+    # The object paths drift apart by centimetres over 1.5 s of pushing (see tests/env/test_backends.py).
+    np.testing.assert_allclose(mjx.final_distance_m, cpu.final_distance_m, atol=0.03)
     assert mjx.failed.sum() == 0 and cpu.failed.sum() == 0
     assert 0 < cpu.steps[0, 0, 0] < HORIZON and cpu.steps[0, 0, 1] == HORIZON
 
@@ -44,6 +45,6 @@ def test_cli_evaluates_every_checkpoint_and_seed_of_a_run(tmp_path, instance_fil
         assert np.array(record["success"]).shape == (2, 2, 2)  # [checkpoint][seed][instance]
         assert record["physics_failures"] == 0
     assert records["mjx"]["success"] == records["mujoco"]["success"]
-    assert abs(records["mjx"]["median_final_distance_m"] - records["mujoco"]["median_final_distance_m"]) < 0.01
+    assert abs(records["mjx"]["median_final_distance_m"] - records["mujoco"]["median_final_distance_m"]) < 0.03
     rows = (tmp_path / "mjx" / "bc-rnn_episodes.csv").read_text().splitlines()
     assert len(rows) == 1 + 2 * 2 * 2

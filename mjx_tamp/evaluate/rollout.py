@@ -1,0 +1,111 @@
+"""One compiled MJX program for a whole evaluation: policies (checkpoints × seeds) × instances.
+
+Each episode runs `horizon` control steps (200 at 20 Hz by default) with the policy's inference inside
+the scan; only per-episode reductions are kept (no trajectories):
+- `reached`: the object came within 5 cm of the goal at some step (robomimic's terminate-on-success
+  rollouts; the paper's push success),
+- `steps`: the first such step (horizon when never),
+- `final_distance_m`: object-to-goal distance after the last step, and `final_success` (< 5 cm),
+- `failed`: the physics went non-finite (counted, never a crash; the env freezes, see mjx_env.py).
+Policies are evaluated in chunks of `chunk` (padded, one compilation for all chunks).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import jax
+import jax.numpy as jnp
+import numpy as np
+
+from mjx_tamp.env import task
+from mjx_tamp.env.mjx_env import MjxPushEnv
+from mjx_tamp.evaluate.instances import EvalInstances
+from mjx_tamp.evaluate.policies import Policy
+
+HORIZON = 200
+
+
+@dataclass(frozen=True)
+class EpisodeResults:
+    """Arrays of shape [policies, instances] (policies = checkpoints × seeds, flattened)."""
+
+    reached: np.ndarray
+    steps: np.ndarray
+    final_distance_m: np.ndarray
+    final_success: np.ndarray
+    failed: np.ndarray
+
+
+def make_episode(env: MjxPushEnv, policy: Policy, horizon: int = HORIZON):
+    """episode(params, instance, key) -> dict of scalars; vmappable over any argument."""
+
+    def episode(params, instance, key):
+        state = env.reset(instance)
+
+        def body(c, _):
+            state, carry, reached, steps, key = c
+            key, sub = jax.random.split(key)
+            action, carry = policy.act(params, state.task.obs, state.task.goal, carry, sub)
+            state = env.step(state, action)
+            steps = jnp.where(reached, steps, steps + 1)
+            reached = reached | (state.task.success & ~state.task.failed)
+            return (state, carry, reached, steps, key), None
+
+        init = (state, policy.initial_carry(()), jnp.bool_(False), jnp.int32(0), key)
+        (state, _, reached, steps, _), _ = jax.lax.scan(body, init, None, length=horizon)
+        distance = task.object_goal_distance(jnp, state.task.obs, state.task.goal)
+        return {"reached": reached, "steps": steps, "final_distance_m": distance,
+                "final_success": distance < task.SUCCESS_RADIUS_M, "failed": state.task.failed}
+
+    return episode
+
+
+def make_evaluator(env: MjxPushEnv, policy: Policy, horizon: int = HORIZON):
+    """evaluate(params [P, ...], instances [N], key) -> dict of [P, N] arrays, one jitted program.
+
+    For the scripted policy, params carry the instance axis instead: [N, ...] and P = 1.
+    """
+    episode = make_episode(env, policy, horizon)
+    if policy.per_instance_params:
+        over_instances = jax.vmap(episode, in_axes=(0, 0, 0))
+    else:
+        over_instances = jax.vmap(episode, in_axes=(None, 0, 0))
+
+    @jax.jit
+    def evaluate(params, instances, keys):
+        if policy.per_instance_params:
+            return jax.tree_util.tree_map(lambda x: x[None], over_instances(params, instances, keys[0]))
+        return jax.vmap(over_instances, in_axes=(0, None, 0))(params, instances, keys)
+
+    return evaluate
+
+
+def evaluate_policies(evaluate, policy: Policy, params, instances: EvalInstances, key, chunk: int = 20) -> EpisodeResults:
+    """Evaluate P stacked policies (leading axis of every params leaf) on all instances with the
+    program `evaluate` from `make_evaluator` (reuse it: every call with the same chunk shares one compile)."""
+    batch = jax.tree_util.tree_map(jnp.asarray, instances.push_instances())
+    n = len(instances)
+    if policy.per_instance_params:
+        keys = jax.random.split(key, (1, n))
+        out = evaluate(params, batch, keys)
+        return _results([out])
+    p = jax.tree_util.tree_leaves(params)[0].shape[0]
+    keys = jax.random.split(key, (p, n))
+    outs = []
+    for start in range(0, p, chunk):
+        idx = np.minimum(np.arange(start, start + chunk), p - 1)  # pad the last chunk by repetition
+        part = jax.tree_util.tree_map(lambda x: x[idx], params)
+        out = evaluate(part, batch, keys[idx])
+        outs.append(jax.tree_util.tree_map(lambda x: x[: min(chunk, p - start)], out))
+    return _results(outs)
+
+
+def scripted_params(instances: EvalInstances) -> dict:
+    return {"actions": jnp.asarray(instances.scripted_actions, dtype=jnp.float32),
+            "steps": jnp.asarray(instances.scripted_steps, dtype=jnp.int32)}
+
+
+def _results(outs) -> EpisodeResults:
+    cat = {k: np.concatenate([np.asarray(o[k]) for o in outs], axis=0) for k in outs[0]}
+    return EpisodeResults(**cat)

@@ -1,0 +1,71 @@
+"""Evaluation instances from TAMP-solved problems, as the paper makes them.
+
+For each seeded problem: solve it (unsolved problems are excluded), execute the plan with the
+scripted skills, and keep the state right after `align` before the final push into the region, the
+push's goal and the scripted push's actions. Pushes longer than the horizon are excluded (the paper's
+200-step limit).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from tqdm import tqdm
+
+from models import SceneConfig, build_scene
+from mjx_tamp.env import task
+from mjx_tamp.evaluate.instances import EvalInstances
+
+SEED_STRIDE = 1_000_003  # problem k of set `seed` uses scene seed seed * SEED_STRIDE + k
+
+
+def tamp_instances(n: int, n_objects: int = 1, seed: int = 0, budget_s: float = 30.0, horizon: int = 200,
+                   progress: bool = True) -> EvalInstances:
+    from planners import build_problem, solve
+    from planners.tiago.executor import Executor
+    from planners.tiago.skills import ScriptedPush
+
+    requests = []
+
+    class RecordingPush(ScriptedPush):
+        def start(self, model, data, request):
+            requests.append(request)
+            super().start(model, data, request)
+
+    rows, tried, unsolved, too_long = [], 0, 0, 0
+    bar = tqdm(total=n, desc="instances", unit="inst", disable=not progress)
+    while len(rows) < n:
+        scene = build_scene(SceneConfig(n_objects=n_objects, n_pushable=1, seed=seed * SEED_STRIDE + tried))
+        tried += 1
+        plan = solve(build_problem(scene), budget_s=budget_s)
+        if not plan.solved:
+            unsolved += 1
+            continue
+        requests.clear()
+        result = Executor(scene, push_skill=RecordingPush).run(plan)
+        final = [(p, r) for p, r in zip(result.pushes, requests) if p.goal_in_region]
+        if not final:
+            continue
+        push, request = final[-1]
+        actions = np.clip(np.diff(request.planned_targets, axis=0) / task.MAX_DQ_RAD, -1.0, 1.0)
+        if len(actions) > horizon:
+            too_long += 1
+            continue
+        padded = np.zeros((horizon, task.ACTION_DIM))
+        padded[: len(actions)] = actions
+        rows.append((push.qpos_start, push.ctrl_start, push.p_world_goal, padded, len(actions),
+                     int(push.obj.split("_")[1])))
+        bar.update(1)
+        bar.set_postfix(solved=f"{len(rows) + too_long}/{tried}")
+    bar.close()
+    objects = {r[5] for r in rows}
+    if len(objects) != 1:
+        raise RuntimeError(f"pushes of different objects {sorted(objects)} in one instance set")
+    return EvalInstances(
+        qpos=np.stack([r[0] for r in rows]), ctrl=np.stack([r[1] for r in rows]),
+        p_world_goal=np.stack([r[2] for r in rows]), scripted_actions=np.stack([r[3] for r in rows]),
+        scripted_steps=np.array([r[4] for r in rows]),
+        scene_config=SceneConfig(n_objects=n_objects, n_pushable=1, seed=seed * SEED_STRIDE),
+        object_index=objects.pop(),
+        source=f"tamp_instances(n={n}, objects={n_objects}, seed={seed}, budget={budget_s}): "
+               f"{tried} problems, {unsolved} not solved, {too_long} pushes over {horizon} steps",
+    )
