@@ -3,19 +3,22 @@
 For each seeded problem: solve it (unsolved problems are excluded), execute the plan with the
 scripted skills, and keep the state right after `align` before the final push into the region, the
 push's goal and the scripted push's actions. Pushes longer than the horizon are excluded (the paper's
-200-step limit).
+200-step limit), and so are starts where the gripper is not beside the block (an earlier open-loop push
+in the same plan left the block away from where the plan expected it).
 """
 
 from __future__ import annotations
 
+import mujoco
 import numpy as np
 from tqdm import tqdm
 
-from models import SceneConfig, build_scene
+from models import EE_SITE, SceneConfig, build_scene
 from mjx_tamp.env import task
 from mjx_tamp.evaluate.instances import EvalInstances
 
 SEED_STRIDE = 1_000_003  # problem k of set `seed` uses scene seed seed * SEED_STRIDE + k
+ALIGNED_M = 0.12  # the ee site is at most this far (horizontally) from the block's centre after align
 
 
 def tamp_instances(n: int, n_objects: int = 1, seed: int = 0, budget_s: float = 30.0, horizon: int = 200,
@@ -31,7 +34,7 @@ def tamp_instances(n: int, n_objects: int = 1, seed: int = 0, budget_s: float = 
             requests.append(request)
             super().start(model, data, request)
 
-    rows, tried, unsolved, too_long = [], 0, 0, 0
+    rows, tried, unsolved, too_long, misaligned = [], 0, 0, 0, 0
     bar = tqdm(total=n, desc="instances", unit="inst", disable=not progress)
     while len(rows) < n:
         scene = build_scene(SceneConfig(n_objects=n_objects, n_pushable=1, seed=seed * SEED_STRIDE + tried))
@@ -50,6 +53,9 @@ def tamp_instances(n: int, n_objects: int = 1, seed: int = 0, budget_s: float = 
         if len(actions) > horizon:
             too_long += 1
             continue
+        if _ee_to_object_m(scene, push.qpos_start, push.obj) > ALIGNED_M:
+            misaligned += 1
+            continue
         padded = np.zeros((horizon, task.ACTION_DIM))
         padded[: len(actions)] = actions
         rows.append((push.qpos_start, push.ctrl_start, push.p_world_goal, padded, len(actions),
@@ -67,5 +73,14 @@ def tamp_instances(n: int, n_objects: int = 1, seed: int = 0, budget_s: float = 
         scene_config=SceneConfig(n_objects=n_objects, n_pushable=1, seed=seed * SEED_STRIDE),
         object_index=objects.pop(),
         source=f"tamp_instances(n={n}, objects={n_objects}, seed={seed}, budget={budget_s}): "
-               f"{tried} problems, {unsolved} not solved, {too_long} pushes over {horizon} steps",
+               f"{tried} problems, {unsolved} not solved, {too_long} pushes over {horizon} steps, "
+               f"{misaligned} misaligned starts",
     )
+
+
+def _ee_to_object_m(scene, qpos: np.ndarray, obj: str) -> float:
+    model = scene.model()
+    data = mujoco.MjData(model)
+    data.qpos[:] = qpos
+    mujoco.mj_kinematics(model, data)
+    return float(np.linalg.norm(data.site(EE_SITE).xpos[:2] - data.body(obj).xpos[:2]))
