@@ -15,10 +15,9 @@ per demo: 1000 demos ~ 83k transitions, 10,000 ~ 833k (the paper's 83,342 and 82
 
 from __future__ import annotations
 
-import json
-
-import h5py
 import numpy as np
+
+from learners.writer import write_episodes
 
 STEP = 0.005           # object displacement per step [m]
 CONTACT = 0.06         # end-effector distance behind the object [m]
@@ -31,25 +30,8 @@ def write_synthetic(path: str, demos: int, seed: int = 0, valid_fraction: float 
     """Write `demos` demonstrations to `path` (overwriting it); returns the number of transitions."""
     rng = np.random.default_rng(seed)
     episodes = [_episode(rng) for _ in range(demos)]
-    names = [f"demo_{i}" for i in range(demos)]
-    n_valid = max(1, round(valid_fraction * demos)) if demos > 1 else 0
-    order = rng.permutation(demos)
-    total = sum(len(e["actions"]) for e in episodes)
-    with h5py.File(path, "w") as f:
-        data = f.create_group("data")
-        data.attrs["total"] = total
-        data.attrs["env_args"] = json.dumps(
-            {"env_name": "SyntheticPush", "env_type": 0, "env_kwargs": {"step": STEP, "seed": seed}})
-        for name, ep in zip(names, episodes):
-            _write_demo(data.create_group(name), ep)
-        mask = f.create_group("mask")
-        mask["train"] = np.array(sorted((names[i] for i in order[n_valid:]), key=_index), dtype="S")
-        mask["valid"] = np.array(sorted((names[i] for i in order[:n_valid]), key=_index), dtype="S")
-    return total
-
-
-def _index(name: str) -> int:
-    return int(name[5:])
+    env_args = {"env_name": "SyntheticPush", "env_type": 0, "env_kwargs": {"step": STEP, "seed": seed}}
+    return write_episodes(path, episodes, env_args, valid_fraction, seed=int(rng.integers(2**31)))
 
 
 def _episode(rng: np.random.Generator) -> dict[str, np.ndarray]:
@@ -87,17 +69,3 @@ def _episode(rng: np.random.Generator) -> dict[str, np.ndarray]:
         "rewards": 1.0 - np.tanh(10.0 * np.linalg.norm(goal - qs[1:], axis=1)),
         "states": np.concatenate([ps, qs, yaws[:, None]], axis=1),
     }
-
-
-def _write_demo(g: h5py.Group, ep: dict[str, np.ndarray]) -> None:
-    n = len(ep["actions"])
-    g.attrs["num_samples"] = n
-    for key in ("eef_pos", "eef_quat", "object_pos", "object_quat", "goal_pos"):
-        g[f"obs/{key}"] = ep[key][:n].astype(np.float32)
-        g[f"next_obs/{key}"] = ep[key][1:].astype(np.float32)
-    g["actions"] = ep["actions"].astype(np.float32)
-    g["rewards"] = ep["rewards"].astype(np.float32)
-    dones = np.zeros(n, np.int64)
-    dones[-1] = 1
-    g["dones"] = dones
-    g["states"] = ep["states"][:n]
