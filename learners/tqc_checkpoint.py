@@ -1,0 +1,48 @@
+"""TQC checkpoints of an online run: every seed's learner state, by episodes trained per seed.
+
+Layout: <run>/checkpoints/<episodes>/{state, meta} (learners.checkpoint.Checkpoints); meta holds the
+TQC configuration, the seed count and the action width, so a checkpoint alone rebuilds its learner for evaluation.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from pathlib import Path
+from typing import Any
+
+import jax
+
+from learners.checkpoint import Checkpoints, Restored
+from learners.errors import LearnerError
+from learners.tqc import TQCConfig, make
+
+
+def tqc_meta(config: TQCConfig, episodes: int, seeds: int, action_dim: int, **extra) -> dict[str, Any]:
+    """Checkpoint metadata; `extra` (JSON values) records the run around the learner."""
+    return {"episodes": episodes, "seeds": seeds, "algo": {"name": config.name, **dataclasses.asdict(config)},
+            "dims": {"action": action_dim}, **extra}
+
+
+def load_tqc_checkpoint(run_dir: str | Path, episodes: int | None = None) -> Restored:
+    """The TQC checkpoint of `run_dir` after `episodes` episodes per seed (default: the latest).
+
+    `Restored.epoch` holds the episodes; `Restored.state` has a leading seed axis.
+    """
+    ckpts = Checkpoints(Path(run_dir) / "checkpoints", read_only=True)
+    try:
+        saved = ckpts.epochs()
+        if not saved:
+            raise LearnerError(f"{run_dir} holds no checkpoints; train first with `mjx-tamp train tqc`")
+        episodes = saved[-1] if episodes is None else episodes
+        if episodes not in saved:
+            raise LearnerError(f"{run_dir} has no checkpoint after {episodes} episodes; saved: {saved}")
+        meta = ckpts.read_meta(episodes)
+        fields = {k: tuple(v) if isinstance(v, list) else v for k, v in meta["algo"].items() if k != "name"}
+        config = TQCConfig(**fields)
+        tqc = make(config, meta["dims"]["action"])
+        seeds = meta["seeds"]
+        like = jax.eval_shape(jax.vmap(tqc.init), jax.random.split(jax.random.PRNGKey(0), seeds))
+        state, _ = ckpts.restore(episodes, like)
+    finally:
+        ckpts.close()
+    return Restored(config, tqc, state, episodes)
