@@ -13,7 +13,7 @@ import sys
 from mjx_tamp.errors import MjxTampError
 
 # Sub-command modules under mjx_tamp.cli, in the order `--help` lists them.
-COMMANDS = ("scene", "plan", "instances", "train", "evaluate")
+COMMANDS = ("scene", "plan", "collect", "dataset", "instances", "train", "evaluate")
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -31,7 +31,3 @@ def main(argv: list[str] | None = None) -> int:
     except MjxTampError as err:
         print(f"mjx-tamp {args.command}: error: {err}", file=sys.stderr)
         return 2
-
-
-if __name__ == "__main__":
-    sys.exit(main())

@@ -1,0 +1,87 @@
+"""Collection from real TAMP problems (a few seconds per demo on a 2-core CPU)."""
+
+import os
+import signal
+import subprocess
+import sys
+import time
+
+import h5py
+import numpy as np
+import pytest
+
+from mjx_tamp.cli import main
+from mjx_tamp.collect.collector import CollectConfig, collect
+from mjx_tamp.errors import MjxTampError
+
+DEMOS = 3
+
+
+@pytest.fixture(scope="module")
+def reference_run(tmp_path_factory):
+    out = tmp_path_factory.mktemp("collect_ref")
+    record = collect(out, CollectConfig(demos=DEMOS, seed=1, budget_s=20.0), progress=False)
+    return out, record
+
+
+def _arrays(path):
+    with h5py.File(path, "r") as f:
+        out = {}
+        f.visititems(lambda name, obj: out.__setitem__(name, obj[()]) if isinstance(obj, h5py.Dataset) else None)
+        return out
+
+
+def test_dataset_is_robomimic_layout_with_relabeled_goals(reference_run):
+    out, record = reference_run
+    assert record["demos"] == DEMOS and record["transitions"] > 0
+    with h5py.File(out / "demos.hdf5", "r") as f:
+        assert f["data"].attrs["total"] == record["transitions"]
+        assert len(f["mask/train"]) + len(f["mask/valid"]) == DEMOS
+        for i in range(DEMOS):
+            d = f[f"data/demo_{i}"]
+            n = d.attrs["num_samples"]
+            assert d["actions"].shape == (n, 7) and np.all(np.abs(d["actions"][()]) <= 1.0)
+            np.testing.assert_allclose(d["obs/goal_pos"][()], np.tile(d["next_obs/object_pos"][-1], (n, 1)))
+            assert d["dones"][-1] == 1 and d["dones"][()].sum() == 1
+            assert abs(d["rewards"][-1]) < 1e-6
+            assert "scripted_success" in d.attrs and d.attrs["tamp_goal"].shape == (3,)
+
+
+def test_sigkill_and_rerun_gives_the_same_dataset(reference_run, tmp_path):
+    ref_out, _ = reference_run
+    cmd = [sys.executable, "-m", "mjx_tamp.cli", "collect", "--demos", str(DEMOS), "--seed", "1", "--budget", "20",
+           "--out", str(tmp_path), "--json"]
+    proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
+    deadline = time.time() + 300
+    while not list((tmp_path / "parts").glob("*.npz")) and time.time() < deadline:
+        time.sleep(0.2)
+    os.killpg(proc.pid, signal.SIGKILL)
+    proc.wait()
+    finished = list((tmp_path / "parts").glob("*.npz"))
+    assert finished, "the collector should have finished a problem before it was killed"
+    assert not (tmp_path / "demos.hdf5").exists()
+    assert main(["collect", "--demos", str(DEMOS), "--seed", "1", "--budget", "20", "--out", str(tmp_path), "--json"]) == 0
+    ours, theirs = _arrays(tmp_path / "demos.hdf5"), _arrays(ref_out / "demos.hdf5")
+    assert ours.keys() == theirs.keys()
+    for key in ours:
+        np.testing.assert_array_equal(ours[key], theirs[key])
+
+
+def test_other_settings_in_the_same_folder_are_refused(reference_run):
+    out, _ = reference_run
+    with pytest.raises(MjxTampError, match="collected with"):
+        collect(out, CollectConfig(demos=DEMOS, seed=2), progress=False)
+
+
+def test_dataset_check_accepts_the_collection_and_rejects_a_broken_file(reference_run, tmp_path, capsys):
+    out, record = reference_run
+    assert main(["dataset", "check", str(out / "demos.hdf5"), "--json"]) == 0
+    broken = tmp_path / "broken.hdf5"
+    with h5py.File(out / "demos.hdf5", "r") as src, h5py.File(broken, "w") as dst:
+        src.copy("data", dst)
+        src.copy("mask", dst)
+        del dst["data/demo_0/actions"]
+        dst["data/demo_0/actions"] = np.full((int(dst["data/demo_0"].attrs["num_samples"]), 7), np.nan, np.float32)
+    capsys.readouterr()
+    assert main(["dataset", "check", str(broken), "--json"]) == 1
+    assert "demo_0" in capsys.readouterr().out
