@@ -1,7 +1,8 @@
 """Benchmark the TAMP solver: solve rate and solve time for 1-5 blocks (one of them must be pushed),
 and the scripted push's success over solved 1-block problems executed in MuJoCo.
 
-Each problem is `SceneConfig(n_objects=n, n_pushable=1, seed=s)` for s = 0, 1, ...; the solver runs
+Each problem is `SceneConfig(n_objects=n, n_pushable=1, seed=s)` for s = 0, 1, ... (seeds whose scene
+the builder rejects, e.g. 5 goal placements that do not fit the region, are skipped); the solver runs
 single-threaded with the paper's 30 s budget. A push succeeds when the block ends within 5 cm of the
 requested goal (and inside the region when the goal is there); the task succeeds when every block
 ends inside the region. `--workers K` solves K problems at a time (one core each).
@@ -22,12 +23,17 @@ from pathlib import Path
 from tqdm import tqdm
 
 from models import SceneConfig, build_scene
+from mjx_tamp.errors import SceneError
 from planners import DEFAULT_BUDGET_S, build_problem, solve
 from planners.tiago.executor import Executor
 
 
-def run_problem(n_objects: int, seed: int, budget_s: float, execute: bool) -> dict:
-    scene = build_scene(SceneConfig(n_objects=n_objects, n_pushable=1, seed=seed))
+def run_problem(n_objects: int, seed: int, budget_s: float, execute: bool) -> dict | None:
+    """One problem's record; None when the scene builder cannot make that seed's scene."""
+    try:
+        scene = build_scene(SceneConfig(n_objects=n_objects, n_pushable=1, seed=seed))
+    except SceneError:
+        return None
     plan = solve(build_problem(scene), budget_s=budget_s)
     record = {
         "objects": n_objects, "seed": seed, "solved": plan.solved, "solve_time_s": plan.solve_time_s,
@@ -77,7 +83,7 @@ def main() -> None:
     parser.add_argument("--problems", type=int, default=100, help="problems per block count (1 block)")
     parser.add_argument("--problems-multi", type=int, default=20, help="problems per block count (2-5 blocks)")
     parser.add_argument("--budget", type=float, default=DEFAULT_BUDGET_S)
-    parser.add_argument("--execute", type=int, default=100, help="execute this many solved 1-block plans")
+    parser.add_argument("--execute", type=int, default=100, help="execute this many solved 1-block plans (more seeds if needed)")
     parser.add_argument("--workers", type=int, default=1)
     parser.add_argument("--out", type=Path, default=Path("results_tamp.json"))
     args = parser.parse_args()
@@ -86,12 +92,19 @@ def main() -> None:
     with ProcessPoolExecutor(max_workers=args.workers) as pool:
         for n in args.objects:
             count = args.problems if n == 1 else args.problems_multi
-            # 1 block: keep executing solved plans until `execute` of them ran (extra seeds if needed)
             futures = [pool.submit(run_problem, n, seed, args.budget, n == 1) for seed in range(count)]
-            records = [f.result() for f in tqdm(futures, desc=f"{n} block(s)", unit="problem")]
-            results["by_objects"][n] = {"summary": summarize(records, args.budget), "records": records}
-            print(json.dumps({"objects": n} | results["by_objects"][n]["summary"]))
-    args.out.write_text(json.dumps(results, indent=1))
+            records = [r for f in tqdm(futures, desc=f"{n} block(s)", unit="problem") if (r := f.result()) is not None]
+            entry = {"summary": summarize(records, args.budget), "records": records}
+            if n == 1:  # the push statistics want `execute` solved problems: extra seeds if needed
+                executed, seed = [r for r in records if "pushes" in r], count
+                while len(executed) < args.execute and seed < count + 10 * args.execute:
+                    batch = [pool.submit(run_problem, n, s, args.budget, True) for s in range(seed, seed + args.workers)]
+                    executed += [r for f in batch if (r := f.result()) is not None and "pushes" in r]
+                    seed += args.workers
+                entry["push_summary"] = summarize(executed[:args.execute], args.budget)
+            results["by_objects"][n] = entry
+            print(json.dumps({"objects": n} | entry["summary"] | {"push": entry.get("push_summary")}))
+            args.out.write_text(json.dumps(results, indent=1))
     print(f"wrote {args.out}")
 
 

@@ -1,7 +1,8 @@
 """An adaptive PDDLStream-style solver (after Garrett et al., ICAPS 2020).
 
 Loop until the budget is spent:
-1. evaluate every collision test whose inputs are all concrete (tests are cheap: eager);
+1. evaluate every collision test whose inputs are all concrete (tests are cheap: eager); the task
+   planner sees only the failures of those the domain uses negated (see planners.writer);
 2. instantiate streams optimistically: each stream instance on concrete inputs offers one optimistic
    output while it may be needed, and instances on optimistic inputs chain up to `max_depth`; tests
    on optimistic inputs are assumed to pass. An instance offers nothing while its last
@@ -100,7 +101,9 @@ class _Search:
     last_failure: str = "no stream was called"
 
     def __post_init__(self):
-        self.domain_pddl = writer.render_domain(self.problem.domain)
+        self.inverted = _negated_only_tests(self.problem)
+        self.failed_tests: list[Atom] = []  # `failed-` facts of inverted tests
+        self.domain_pddl = writer.render_domain(self.problem.domain, self.inverted)
         self.values.update(self.problem.values)
         for atom in self.problem.init:
             self.facts.add(atom)
@@ -142,9 +145,13 @@ class _Search:
                 if (decl.name, inputs) in self.tests_done:
                     continue
                 self.tests_done.add((decl.name, inputs))
-                if self._call(decl, inputs):
-                    for atom in decl.certified:
-                        self.facts.add(atom.substitute(binding))
+                passed = self._call(decl, inputs)
+                for atom in decl.certified:
+                    ground = atom.substitute(binding)
+                    if passed:
+                        self.facts.add(ground)
+                    elif ground.pred in self.inverted:
+                        self.failed_tests.append(Atom(writer.failed_pred(ground.pred), ground.args))
 
     # -- optimistic planning -----------------------------------------------------------------
     def instantiate(self) -> _OptimisticTask:
@@ -163,7 +170,7 @@ class _Search:
                     level = max((depth.get(a, 0) for a in inputs), default=0)
                     if decl.is_test:
                         if level > 0:
-                            task.assumed += [a.substitute(binding) for a in decl.certified]
+                            task.assumed += [a.substitute(binding) for a in decl.certified if a.pred not in self.inverted]
                         continue
                     if level >= self.max_depth:
                         continue
@@ -191,7 +198,7 @@ class _Search:
                 args = tuple(binding[p] for p in action.params)
                 depends = frozenset().union(*(task.instances[task.producer[a]].ancestors for a in args if a in task.producer))
                 costs.append((Atom(writer.cost_function(action), args), action.cost + sum(task.instances[i].cost for i in depends)))
-        init = list(task.facts.atoms()) + task.assumed
+        init = [a for a in task.facts.atoms() if a.pred not in self.inverted] + task.assumed + self.failed_tests
         objects = set(self.values) | set(task.producer)
         problem_pddl = writer.render_problem(domain, objects, init, costs, self.problem.goal)
         result = find_plan(self.domain_pddl, problem_pddl, timeout_s=self.deadline - time.perf_counter())
@@ -304,6 +311,17 @@ def _static_preconditions(domain: Domain) -> dict[str, list[Literal]]:
             )
         keys[action.name] = static
     return keys
+
+
+def _negated_only_tests(problem: Problem) -> frozenset[str]:
+    """Predicates certified only by tests and used only negated in the domain."""
+    certified_by = {}
+    for decl in problem.streams:
+        for atom in decl.certified:
+            certified_by.setdefault(atom.pred, set()).add(decl.is_test)
+    literals = [l for a in problem.domain.actions for l in a.precondition] + [l for ax in problem.domain.axioms for l in ax.body]
+    used_positive = {l.atom.pred for l in literals if l.positive}
+    return frozenset(p for p, kinds in certified_by.items() if kinds == {True} and p not in used_positive)
 
 
 def _count(table: dict, key: str, amount) -> None:

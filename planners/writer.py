@@ -5,6 +5,10 @@ Optimistic stream outputs enter a problem as objects and the facts certified abo
 facts; the cost of a ground action `(cost-<action> args)` is the action's own cost plus the costs of
 the optimistic stream instances its arguments depend on, so the task planner weighs which streams a
 plan would need (PDDLStream's optimistic planning, with stream costs folded into action costs).
+
+Test predicates that the domain only uses negated (the collision tests) are inverted: `(not (P x))`
+is written `(failed-P x)`, and a problem lists only the tests that failed, instead of every test
+that passed or is assumed to pass on optimistic values (far fewer facts).
 """
 
 from __future__ import annotations
@@ -18,8 +22,14 @@ def cost_function(action: Action) -> str:
     return f"cost-{action.name}"
 
 
-def render_domain(domain: Domain) -> str:
-    predicates = [f"({p} {' '.join(f'?x{i}' for i in range(n))})".replace(" )", ")") for p, n in domain.predicates.items()]
+def failed_pred(pred: str) -> str:
+    return f"failed-{pred}"
+
+
+def render_domain(domain: Domain, inverted: frozenset[str] = frozenset()) -> str:
+    """The domain; `inverted` names the negated-only test predicates to write as `failed-` facts."""
+    arities = dict(domain.predicates) | {failed_pred(p): domain.predicates[p] for p in inverted}
+    predicates = [f"({p} {' '.join(f'?x{i}' for i in range(n))})".replace(" )", ")") for p, n in arities.items()]
     functions = ["(total-cost)"] + [f"({cost_function(a)} {' '.join(a.params)})".replace(" )", ")") for a in domain.actions]
     requirements = sorted(set(domain.requirements) | {":action-costs"})
     lines = [
@@ -28,8 +38,8 @@ def render_domain(domain: Domain) -> str:
         "  (:predicates " + "\n    ".join(predicates) + ")",
         "  (:functions " + " ".join(functions) + ")",
     ]
-    lines += [_render_action(a) for a in domain.actions]
-    lines += [_render_axiom(ax) for ax in domain.axioms]
+    lines += [_render_action(a, inverted) for a in domain.actions]
+    lines += [_render_axiom(ax, inverted) for ax in domain.axioms]
     lines.append(")")
     return "\n".join(lines) + "\n"
 
@@ -53,23 +63,32 @@ def render_problem(
     ]) + "\n"
 
 
-def _conj(literals: Iterable[Literal | Atom]) -> str:
-    return "(and " + " ".join(str(l) for l in literals) + ")"
+def _literal(literal: Literal, inverted: frozenset[str]) -> str:
+    atom = literal.atom
+    if atom.pred in inverted:
+        if literal.positive:
+            raise ValueError(f"{atom.pred} is used positively: it cannot be inverted")
+        return str(Atom(failed_pred(atom.pred), atom.args))
+    return str(literal)
 
 
-def _render_action(action: Action) -> str:
+def _conj(literals: Iterable[Literal], inverted: frozenset[str] = frozenset()) -> str:
+    return "(and " + " ".join(_literal(l, inverted) for l in literals) + ")"
+
+
+def _render_action(action: Action, inverted: frozenset[str]) -> str:
     effects = [str(a) for a in action.add] + [f"(not {a})" for a in action.delete]
     cost = f"({cost_function(action)} {' '.join(action.params)})".replace(" )", ")")
     effects.append(f"(increase (total-cost) {cost})")
     return (
         f"  (:action {action.name} :parameters ({' '.join(action.params)})\n"
-        f"    :precondition {_conj(action.precondition)}\n"
+        f"    :precondition {_conj(action.precondition, inverted)}\n"
         f"    :effect (and {' '.join(effects)}))"
     )
 
 
-def _render_axiom(axiom: Axiom) -> str:
-    body = _conj(axiom.body)
+def _render_axiom(axiom: Axiom, inverted: frozenset[str]) -> str:
+    body = _conj(axiom.body, inverted)
     if axiom.variables:
         body = f"(exists ({' '.join(axiom.variables)}) {body})"
     return f"  (:derived {axiom.head} {body})"

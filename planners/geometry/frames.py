@@ -19,12 +19,6 @@ def rot_z(yaw: float) -> np.ndarray:
     return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
 
 
-def quat_from_R(R: np.ndarray) -> np.ndarray:
-    quat = np.empty(4)
-    mujoco.mju_mat2Quat(quat, np.ascontiguousarray(R).ravel())
-    return quat
-
-
 def R_from_quat(quat: np.ndarray) -> np.ndarray:
     R = np.empty(9)
     mujoco.mju_quat2Mat(R, np.asarray(quat, dtype=float))
@@ -33,10 +27,6 @@ def R_from_quat(quat: np.ndarray) -> np.ndarray:
 
 def yaw_quat(yaw: float) -> np.ndarray:
     return np.array([np.cos(0.5 * yaw), 0.0, 0.0, np.sin(0.5 * yaw)])
-
-
-def yaw_of_R(R: np.ndarray) -> float:
-    return float(np.arctan2(R[1, 0], R[0, 0]))
 
 
 def wrap_angle(a: float) -> float:

@@ -142,9 +142,12 @@ class TiagoStreams:
 
     # -- kinematics and motions --------------------------------------------------------------
     def inverse_kinematics(self, obj: str, pose: ObjPose, grasp: Grasp) -> Iterator[tuple | None]:
+        """Every other base sample must also reach the goal region's centre, so that the block can
+        often be placed there without moving the base (inverse-kinematics-at-base)."""
         T_grasp = pose.T_world_obj @ grasp.T_obj_ee
+        region_xy = np.asarray(self.world.scene.region.center_xy, float)
         while True:
-            yield self._with_sampled_base(T_grasp, lambda base, q: self._grasp_traj(obj, pose, grasp, base, q))
+            yield self._with_sampled_base(T_grasp, lambda base, q: self._grasp_traj(obj, pose, grasp, base, q), (region_xy, None))
 
     def inverse_kinematics_at_base(self, obj: str, pose: ObjPose, grasp: Grasp, base: BaseConf) -> Iterator[tuple | None]:
         T_grasp = pose.T_world_obj @ grasp.T_obj_ee
@@ -164,7 +167,7 @@ class TiagoStreams:
         T_end = attached_target(align.T_world_ee, p1.p_world, p2.p_world)
         start_xy = align.T_world_ee[:2, 3]
         while True:
-            yield self._with_sampled_base(T_end, lambda base, q_end: self._align_traj(obj, align, base, q_end), start_xy)
+            yield self._with_sampled_base(T_end, lambda base, q_end: self._align_traj(obj, align, base, q_end), (start_xy,))
 
     def plan_push_motion(self, obj, p1: ObjPose, p2: ObjPose, align: Alignment, base: BaseConf, t1: ArmTraj) -> Iterator[tuple | None]:
         """The push found with the alignment (see inverse_reachable_kinematics), then the retreat."""
@@ -239,13 +242,13 @@ class TiagoStreams:
             return BaseConf(float(xy[0]), float(xy[1]), yaw, float(self.rng.uniform(*w.torso_range)))
         return None
 
-    def _with_sampled_base(self, T_target: np.ndarray, make_traj, also_xy: np.ndarray | None = None):
-        """(BaseConf, ArmTraj) from a base sampled around the target (within reach of `also_xy`
-        too), or None."""
+    def _with_sampled_base(self, T_target: np.ndarray, make_traj, also_reach=(None,)):
+        """(BaseConf, ArmTraj) from a base sampled around the target, or None. Attempt k's base must
+        also reach the point `also_reach[k % len(also_reach)]` (None: nothing more)."""
         reach = self._reach(T_target)
-        also_xy = T_target[:2, 3] if also_xy is None else also_xy
-        for _ in range(self.config.ik_attempts):
-            base = self._sample_base(T_target[:2, 3], also_xy, reach)
+        for k in range(self.config.ik_attempts):
+            also_xy = also_reach[k % len(also_reach)]
+            base = self._sample_base(T_target[:2, 3], T_target[:2, 3] if also_xy is None else also_xy, reach)
             if base is None:
                 continue
             solved = self._solve(base, T_target, self.world.reach_ik_joints, self.world.home_arm)

@@ -17,7 +17,7 @@ import numpy as np
 from models.robot import ARM_JOINTS, BASE_JOINTS, EE_SITE, FINGER_JOINTS, GRIPPER_GEOMS, TORSO_JOINT
 from models.scene import Scene
 from planners.geometry.collision import CollisionChecker, planning_model
-from planners.geometry.frames import make_T, rot_z, yaw_quat
+from planners.geometry.frames import make_T, yaw_quat
 from planners.geometry.ik import IkConfig, SiteIk
 from planners.tiago.values import BaseConf, ObjPose
 
@@ -195,10 +195,3 @@ class TiagoWorld:
     def support_z(self) -> float:
         return self.scene.table.top_z
 
-    def object_pose(self, name: str) -> ObjPose:
-        spec = self.objects[name]
-        return ObjPose(name, np.array(spec.p_world_init), spec.yaw_init)
-
-
-def T_world_obj(pose: ObjPose) -> np.ndarray:
-    return make_T(pose.p_world, rot_z(pose.yaw))

@@ -11,6 +11,7 @@ from models.scene import RegionSpec
 from mjx_tamp.errors import PlanningError
 from planners import build_problem, solve
 from planners.geometry.base_motion import is_diff_drive_feasible
+from planners.geometry.frames import wrap_angle
 from planners.geometry.push_motion import MAX_DQ_RAD, MAX_PUSH_STEPS
 from planners.tiago.executor import Executor
 from planners.tiago.values import BaseConf
@@ -59,7 +60,9 @@ def test_one_block_is_solved_with_concrete_trajectories(solved):
     move, align, push = plan.steps
     assert is_diff_drive_feasible(move.args["t"].path)
     assert isinstance(move.args["q2"], BaseConf)
-    np.testing.assert_allclose(move.args["t"].path[-1], move.args["q2"].xy_yaw, atol=1e-9)
+    end, goal = move.args["t"].path[-1], move.args["q2"].xy_yaw
+    np.testing.assert_allclose(end[:2], goal[:2], atol=1e-9)
+    assert abs(wrap_angle(end[2] - goal[2])) < 1e-9
     push_targets = push.args["t2"].segments[0].path
     assert len(push_targets) - 1 <= MAX_PUSH_STEPS
     assert np.max(np.abs(np.diff(push_targets, axis=0))) <= MAX_DQ_RAD + 1e-9
