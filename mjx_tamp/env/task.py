@@ -9,7 +9,10 @@ observations, rewards and success with the same code.
   `action * MAX_DQ_RAD` (0.025 rad per control step = 0.5 rad/s at full scale) and stay inside the joint
   ranges. Base, torso and fingers keep their targets.
 - Observation (14): p_base_ee (3), q_base_ee (4), p_base_obj (3), q_base_obj (4). The base frame sits on
-  the floor under the base centre, x forward, z up. Quaternions (w, x, y, z) with w >= 0.
+  the floor under the base centre, x forward, z up. Quaternions (w, x, y, z), each in the hemisphere
+  of a reference orientation (q and -q are one rotation; a policy needs one of them, chosen smoothly):
+  the object's is the identity (so w >= 0), the end-effector's is the gripper pointing down with its
+  opening axis along the base's x (a forward push), where w is 0 and a w >= 0 rule would flip signs.
 - Goal (3): p_base_goal, the object's target position.
 - Velocity (9), for online RL: v_base_ee (3, from the last control step's displacement), v_base_obj (3),
   w_base_obj (3).
@@ -55,9 +58,13 @@ def quat_rotate(xp, q, v):
     return quat_mul(xp, quat_mul(xp, q, qv), q_conj)[1:]
 
 
-def canonical_quat(xp, q):
-    """The same rotation with w >= 0 (q and -q are one rotation; policies want one of them)."""
-    return xp.where(q[0] < 0, -q, q)
+Q_REF_EE = (0.0, 0.7071067811865476, 0.7071067811865476, 0.0)  # gripper down, opening axis along base x
+Q_REF_OBJ = (1.0, 0.0, 0.0, 0.0)
+
+
+def canonical_quat(xp, q, q_ref=Q_REF_OBJ):
+    """The same rotation as q, in the hemisphere of q_ref (dot(q, q_ref) >= 0)."""
+    return xp.where(xp.dot(q, xp.asarray(q_ref)) < 0, -q, q)
 
 
 def world_to_base_point(xp, base_pose, p_world):
@@ -72,17 +79,17 @@ def world_to_base_vector(xp, base_pose, v_world):
     return xp.stack([c * v_world[0] + s * v_world[1], -s * v_world[0] + c * v_world[1], v_world[2]])
 
 
-def world_to_base_quat(xp, base_pose, q_world):
+def world_to_base_quat(xp, base_pose, q_world, q_ref=Q_REF_OBJ):
     half = 0.5 * base_pose[2]
     q_world_base_inv = xp.stack([xp.cos(half), 0.0 * half, 0.0 * half, -xp.sin(half)])
-    return canonical_quat(xp, quat_mul(xp, q_world_base_inv, q_world))
+    return canonical_quat(xp, quat_mul(xp, q_world_base_inv, q_world), q_ref)
 
 
 def observation(xp, base_pose, p_world_ee, q_world_ee, p_world_obj, q_world_obj):
     """The 14-D observation in the robot base frame."""
     return xp.concatenate([
         world_to_base_point(xp, base_pose, p_world_ee),
-        world_to_base_quat(xp, base_pose, q_world_ee),
+        world_to_base_quat(xp, base_pose, q_world_ee, Q_REF_EE),
         world_to_base_point(xp, base_pose, p_world_obj),
         world_to_base_quat(xp, base_pose, q_world_obj),
     ])

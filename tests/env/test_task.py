@@ -21,6 +21,10 @@ def test_base_frame_transforms_invert_the_base_pose():
 def test_quaternions_are_canonical_and_rotate_like_matrices():
     q = -_yaw_quat(0.4)
     assert task.canonical_quat(np, q)[0] > 0
+    # Gripper pointing down (w = 0): the sign follows the reference, not float noise in w.
+    down = np.array([1e-9, -0.8, -0.6, 0.0])
+    np.testing.assert_allclose(task.canonical_quat(np, down, task.Q_REF_EE), [-1e-9, 0.8, 0.6, 0.0])
+    np.testing.assert_allclose(task.canonical_quat(np, -down, task.Q_REF_EE), [-1e-9, 0.8, 0.6, 0.0])
     v = np.array([1.0, 0.0, 0.0])
     np.testing.assert_allclose(task.quat_rotate(np, _yaw_quat(np.pi / 2), v), [0, 1, 0], atol=1e-12)
 
