@@ -76,7 +76,7 @@ def plan_joint_path(
     setup.setPlanner(og.RRTConnect(setup.getSpaceInformation()))
     if not setup.solve(time_limit_s) or not setup.haveExactSolutionPath():
         return None
-    setup.simplifySolution(0.25 * time_limit_s)
+    setup.getPathSimplifier().simplifyMax(setup.getSolutionPath())  # to convergence: CPU-load independent
     solution = setup.getSolutionPath()
     waypoints = np.array([[solution.getState(k)[i] for i in range(n)] for k in range(solution.getStateCount())])
     path = densify(waypoints, max_step_rad)

@@ -117,7 +117,7 @@ def plan_base_path(
         setup.clear()
         if not setup.solve(remaining) or not setup.haveExactSolutionPath():
             return None
-        setup.simplifySolution(0.25 * remaining)
+        setup.getPathSimplifier().simplifyMax(setup.getSolutionPath())  # to convergence: CPU-load independent
         solution = setup.getSolutionPath()
         waypoints = np.array([
             [solution.getState(k).getX(), solution.getState(k).getY(), solution.getState(k).getYaw()]
