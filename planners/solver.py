@@ -27,6 +27,7 @@ from typing import Any
 
 from mjx_tamp.errors import PlanningError
 from planners import writer
+from planners.deadline import until
 from planners.downward import find_plan
 from planners.logic import Facts, match, simulate
 from planners.pddl import Atom, Domain, Literal, StreamDecl
@@ -140,7 +141,9 @@ class _Search:
         for decl in self.problem.streams:
             if not decl.is_test:
                 continue
-            for binding in match(_positive(decl.domain), self.facts):
+            for binding in list(match(_positive(decl.domain), self.facts)):
+                if time.perf_counter() >= self.deadline:
+                    return
                 inputs = tuple(binding[v] for v in decl.inputs)
                 if (decl.name, inputs) in self.tests_done:
                     continue
@@ -159,7 +162,7 @@ class _Search:
         depth: dict[str, int] = {}
         seen = set()
         changed = True
-        while changed:
+        while changed and time.perf_counter() < self.deadline:
             changed = False
             for decl in self.problem.streams:
                 for binding in list(match(_positive(decl.domain), task.facts)):
@@ -265,6 +268,12 @@ def solve(
     start = time.perf_counter()
     stats = SolveStats()
     search = _Search(problem, start + budget_s, max_depth, dormant_after, stats)
+    with until(search.deadline):
+        return _loop(search, start, budget_s)
+
+
+def _loop(search: _Search, start: float, budget_s: float) -> Plan:
+    problem, stats = search.problem, search.stats
 
     def not_solved(reason: str) -> Plan:
         return Plan(False, (), time.perf_counter() - start, reason, stats)
@@ -272,6 +281,8 @@ def solve(
     while time.perf_counter() < search.deadline:
         search.evaluate_tests()
         task = search.instantiate()
+        if time.perf_counter() >= search.deadline:
+            break
         result = search.task_plan(task)
         if result.status == "unsolvable":
             if search.wake():

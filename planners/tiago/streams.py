@@ -12,6 +12,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from planners.deadline import remaining_s
 from planners.geometry.arm_motion import interpolate, path_is_valid, plan_joint_path
 from planners.geometry.base_motion import plan_base_path
 from planners.geometry.push_motion import MAX_PUSH_STEPS, attached_target, joint_interpolation, push_step_count
@@ -112,6 +113,7 @@ class TiagoStreams:
                 yield None
                 continue
             yield (min(candidates, key=lambda g: np.linalg.norm(g.p_world[:2] - p1.p_world[:2])),)
+
     def sample_grasp(self, obj: str) -> Iterator[tuple]:
         cfg, spec, gripper = self.config, self.world.objects[obj], self.world.gripper
         depth = min(-gripper.palm_front_m - cfg.palm_clearance_m, spec.size_m[2] - gripper.tip_m - cfg.fingertip_clearance_m)
@@ -142,12 +144,9 @@ class TiagoStreams:
 
     # -- kinematics and motions --------------------------------------------------------------
     def inverse_kinematics(self, obj: str, pose: ObjPose, grasp: Grasp) -> Iterator[tuple | None]:
-        """Every other base sample must also reach the goal region's centre, so that the block can
-        often be placed there without moving the base (inverse-kinematics-at-base)."""
         T_grasp = pose.T_world_obj @ grasp.T_obj_ee
-        region_xy = np.asarray(self.world.scene.region.center_xy, float)
         while True:
-            yield self._with_sampled_base(T_grasp, lambda base, q: self._grasp_traj(obj, pose, grasp, base, q), (region_xy, None))
+            yield self._with_sampled_base(T_grasp, lambda base, q: self._grasp_traj(obj, pose, grasp, base, q))
 
     def inverse_kinematics_at_base(self, obj: str, pose: ObjPose, grasp: Grasp, base: BaseConf) -> Iterator[tuple | None]:
         T_grasp = pose.T_world_obj @ grasp.T_obj_ee
@@ -167,7 +166,7 @@ class TiagoStreams:
         T_end = attached_target(align.T_world_ee, p1.p_world, p2.p_world)
         start_xy = align.T_world_ee[:2, 3]
         while True:
-            yield self._with_sampled_base(T_end, lambda base, q_end: self._align_traj(obj, align, base, q_end), (start_xy,))
+            yield self._with_sampled_base(T_end, lambda base, q_end: self._align_traj(obj, align, base, q_end), start_xy)
 
     def plan_push_motion(self, obj, p1: ObjPose, p2: ObjPose, align: Alignment, base: BaseConf, t1: ArmTraj) -> Iterator[tuple | None]:
         """The push found with the alignment (see inverse_reachable_kinematics), then the retreat."""
@@ -182,7 +181,7 @@ class TiagoStreams:
         while True:
             path = plan_base_path(
                 lambda s: self.world.base_ok(s, torso), q1.xy_yaw, q2.xy_yaw, ((-limit, limit), (-limit, limit)),
-                self.config.base_rrt_time_s, self._seed(), self.corner_routes,
+                self._time_limit(self.config.base_rrt_time_s), self._seed(), self.corner_routes,
             )
             yield None if path is None else (BaseTraj(path, q1, q2, torso),)
 
@@ -204,6 +203,11 @@ class TiagoStreams:
         return True
 
     # -- helpers -----------------------------------------------------------------------------
+    @staticmethod
+    def _time_limit(limit_s: float) -> float:
+        """A motion planner's time limit, cut to the solver's remaining budget (at least 1 ms)."""
+        return max(1e-3, min(limit_s, remaining_s()))
+
     def _seed(self) -> int:
         return int(self.rng.integers(1 << 30))
 
@@ -242,13 +246,15 @@ class TiagoStreams:
             return BaseConf(float(xy[0]), float(xy[1]), yaw, float(self.rng.uniform(*w.torso_range)))
         return None
 
-    def _with_sampled_base(self, T_target: np.ndarray, make_traj, also_reach=(None,)):
-        """(BaseConf, ArmTraj) from a base sampled around the target, or None. Attempt k's base must
-        also reach the point `also_reach[k % len(also_reach)]` (None: nothing more)."""
+    def _with_sampled_base(self, T_target: np.ndarray, make_traj, also_xy: np.ndarray | None = None):
+        """(BaseConf, ArmTraj) from a base sampled around the target (that also reaches `also_xy`),
+        or None; stops early at the solver's deadline."""
         reach = self._reach(T_target)
-        for k in range(self.config.ik_attempts):
-            also_xy = also_reach[k % len(also_reach)]
-            base = self._sample_base(T_target[:2, 3], T_target[:2, 3] if also_xy is None else also_xy, reach)
+        also_xy = T_target[:2, 3] if also_xy is None else also_xy
+        for _ in range(self.config.ik_attempts):
+            if remaining_s() <= 0:
+                return None
+            base = self._sample_base(T_target[:2, 3], also_xy, reach)
             if base is None:
                 continue
             solved = self._solve(base, T_target, self.world.reach_ik_joints, self.world.home_arm)
@@ -320,7 +326,7 @@ class TiagoStreams:
         if not path_is_valid(ok, descent):
             return None
         clear = lambda q: w.robot_ok(base, q, fingers_m, obstacles, clearance_m=self.config.transit_clearance_m)  # noqa: E731
-        transit = plan_joint_path(clear, w.home_arm, solved[1], w.arm_lower, w.arm_upper, self.config.rrt_time_s, JOINT_STEP_RAD, self._seed())
+        transit = plan_joint_path(clear, w.home_arm, solved[1], w.arm_lower, w.arm_upper, self._time_limit(self.config.rrt_time_s), JOINT_STEP_RAD, self._seed())
         return None if transit is None else (np.vstack([transit, descent[1:]]), len(transit) - 1)
 
     def _retreat(self, base, q_contact, obstacles, fingers_m):
@@ -333,7 +339,7 @@ class TiagoStreams:
         lift = interpolate(q_contact, solved[1], JOINT_STEP_RAD)
         if not path_is_valid(ok, lift):
             return None
-        transit = plan_joint_path(ok, solved[1], w.home_arm, w.arm_lower, w.arm_upper, self.config.rrt_time_s, JOINT_STEP_RAD, self._seed())
+        transit = plan_joint_path(ok, solved[1], w.home_arm, w.arm_lower, w.arm_upper, self._time_limit(self.config.rrt_time_s), JOINT_STEP_RAD, self._seed())
         return None if transit is None else np.vstack([lift, transit[1:]])
 
     def _grasp_traj(self, obj: str, pose: ObjPose, grasp: Grasp, base: BaseConf, q_grasp: np.ndarray) -> ArmTraj | None:
