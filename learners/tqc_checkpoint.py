@@ -17,16 +17,36 @@ from learners.errors import LearnerError
 from learners.tqc import TQCConfig, make
 
 
+@dataclasses.dataclass(frozen=True)
+class TQCRun:
+    """What a TQC checkpoint tells about its run (`Restored.config` of a TQC checkpoint)."""
+
+    algo: TQCConfig
+    seeds: int
+
+
 def tqc_meta(config: TQCConfig, episodes: int, seeds: int, action_dim: int, **extra) -> dict[str, Any]:
     """Checkpoint metadata; `extra` (JSON values) records the run around the learner."""
     return {"episodes": episodes, "seeds": seeds, "algo": {"name": config.name, **dataclasses.asdict(config)},
             "dims": {"action": action_dim}, **extra}
 
 
+def is_tqc_run(run_dir: str | Path) -> bool:
+    """Whether the checkpoints of `run_dir` are TQC's (else the offline learners', learners.checkpoint)."""
+    ckpts = Checkpoints(Path(run_dir) / "checkpoints", read_only=True)
+    try:
+        saved = ckpts.epochs()
+        return bool(saved) and ckpts.read_meta(saved[-1]).get("algo", {}).get("name") == TQCConfig.name
+    finally:
+        ckpts.close()
+
+
 def load_tqc_checkpoint(run_dir: str | Path, episodes: int | None = None) -> Restored:
     """The TQC checkpoint of `run_dir` after `episodes` episodes per seed (default: the latest).
 
-    `Restored.epoch` holds the episodes; `Restored.state` has a leading seed axis.
+    `Restored.config` is a TQCRun, `Restored.epoch` holds the episodes and `Restored.state` (a
+    TQCState) has a leading seed axis; `Restored.policy_params()` and `learner.act` are used as for
+    the offline learners' checkpoints.
     """
     ckpts = Checkpoints(Path(run_dir) / "checkpoints", read_only=True)
     try:
@@ -45,4 +65,4 @@ def load_tqc_checkpoint(run_dir: str | Path, episodes: int | None = None) -> Res
         state, _ = ckpts.restore(episodes, like)
     finally:
         ckpts.close()
-    return Restored(config, tqc, state, episodes)
+    return Restored(TQCRun(config, seeds), tqc, state, episodes)

@@ -10,7 +10,7 @@ import pytest
 from learners.checkpoint import Checkpoints
 from learners.sampling import Batch
 from learners.tqc import FEATURE_DIM, GOAL_DIM, TQCConfig, make, quantile_huber_loss, truncated_target
-from learners.tqc_checkpoint import load_tqc_checkpoint, tqc_meta
+from learners.tqc_checkpoint import is_tqc_run, load_tqc_checkpoint, tqc_meta
 from learners.velocity import push_velocity
 
 TINY = TQCConfig(hidden=(32, 32), batch_size=64)
@@ -149,10 +149,11 @@ def test_checkpoint_round_trip(tmp_path):
         ckpts.save(episodes, states, tqc_meta(TINY, episodes, SEEDS, 7))
     ckpts.close()
     restored = load_tqc_checkpoint(tmp_path / "run")
-    assert restored.epoch == 1000 and restored.config == TINY and restored.learner.name == "tqc"
+    assert restored.epoch == 1000 and restored.config.algo == TINY and restored.config.seeds == SEEDS and restored.learner.name == "tqc"
     jax.tree.map(np.testing.assert_array_equal, restored.state, states)
     params = restored.policy_params()
     assert jax.tree.leaves(params)[0].shape[0] == SEEDS
     assert load_tqc_checkpoint(tmp_path / "run", episodes=500).epoch == 500
+    assert is_tqc_run(tmp_path / "run")
     with pytest.raises(ValueError, match="no checkpoint after 700"):
         load_tqc_checkpoint(tmp_path / "run", episodes=700)
