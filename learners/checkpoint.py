@@ -39,6 +39,8 @@ class Checkpoints:
     def save(self, epoch: int, runners: Runner, meta: dict[str, Any]) -> None:
         self.manager.save(epoch, args=ocp.args.Composite(
             state=ocp.args.StandardSave(runners), meta=ocp.args.JsonSave(meta)))
+        # Orbax copies arrays to the host in the background; the next training step donates them.
+        self.manager.wait_until_finished()
 
     def restore(self, epoch: int, like: Runner) -> tuple[Runner, dict[str, Any]]:
         """The runners saved at `epoch`, with the structure, shapes and dtypes of `like`."""

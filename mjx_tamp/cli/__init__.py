@@ -26,8 +26,10 @@ def build_parser() -> argparse.ArgumentParser:
 
 def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
+    from learners.errors import LearnerError
+
     try:
         return int(args.func(args))
-    except MjxTampError as err:
+    except (MjxTampError, LearnerError) as err:
         print(f"mjx-tamp {args.command}: error: {err}", file=sys.stderr)
         return 2

@@ -32,20 +32,25 @@ def checkpoint_epochs(run_dir: str | Path) -> list[int]:
 
 def evaluate_run(run_dir: str | Path, instances: EvalInstances, backend: str = "mjx", epochs: list[int] | None = None,
                  horizon: int = HORIZON, seed: int = 0) -> Evaluation:
-    """All seeds of the run at each of `epochs` (default: every checkpoint) on all instances."""
-    from learners.checkpoint import load_checkpoint
+    """All seeds of the run at each of `epochs` (default: every checkpoint) on all instances.
 
-    epochs = checkpoint_epochs(run_dir) if epochs is None else list(epochs)
+    For TQC runs the checkpoint numbers are training episodes rather than epochs."""
+    from learners.checkpoint import load_checkpoint
+    from learners.tqc_checkpoint import is_tqc_run, load_tqc_checkpoint
+
+    saved = checkpoint_epochs(run_dir)
+    epochs = saved if epochs is None else list(epochs)
     if not epochs:
         raise MjxTampError(f"{run_dir} holds no checkpoints yet")
-    first = load_checkpoint(run_dir, epochs[0])
+    load = load_tqc_checkpoint if is_tqc_run(run_dir) else load_checkpoint
+    first = load(run_dir, epochs[0])
     policy = learned_policy(first.learner)
     seeds = first.config.seeds
     group = max(1, min(len(epochs), TARGET_ENVS // (seeds * len(instances))))  # checkpoints per program call
     run = _runner(backend, instances, policy, horizon)
     parts = []
     for start in range(0, len(epochs), group):
-        params = [load_checkpoint(run_dir, e).policy_params() for e in epochs[start:start + group]]
+        params = [load(run_dir, e).policy_params() for e in epochs[start:start + group]]
         stacked = jax.tree_util.tree_map(lambda *x: np.concatenate(x), *params)  # [checkpoints * seeds, ...]
         key = jax.random.fold_in(jax.random.PRNGKey(seed), start)
         parts.append(run(stacked, key, group * seeds))
