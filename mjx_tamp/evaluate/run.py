@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 from pathlib import Path
 
 import jax
@@ -10,7 +11,7 @@ import numpy as np
 from mjx_tamp.evaluate.instances import EvalInstances
 from mjx_tamp.evaluate.policies import Policy, learned_policy, scripted_policy
 from mjx_tamp.evaluate.results import Evaluation
-from mjx_tamp.evaluate.rollout import HORIZON, evaluate_policies, make_evaluator, scripted_params
+from mjx_tamp.evaluate.rollout import HORIZON, EpisodeResults, evaluate_policies, make_evaluator, scripted_params
 from mjx_tamp.errors import MjxTampError
 
 BACKENDS = ("mjx", "mujoco")
@@ -54,7 +55,8 @@ def evaluate_run(run_dir: str | Path, instances: EvalInstances, backend: str = "
         stacked = jax.tree_util.tree_map(lambda *x: np.concatenate(x), *params)  # [checkpoints * seeds, ...]
         key = jax.random.fold_in(jax.random.PRNGKey(seed), start)
         parts.append(run(stacked, key, group * seeds))
-    episodes = jax.tree_util.tree_map(lambda *x: np.concatenate(x), *parts)
+    episodes = EpisodeResults(**{f.name: np.concatenate([getattr(p, f.name) for p in parts])
+                                 for f in dataclasses.fields(EpisodeResults)})
     return Evaluation.from_episodes(policy.name, epochs, seeds, episodes)
 
 
