@@ -98,9 +98,9 @@ def main(argv=None) -> None:
     print("| policy | rollouts | policy steps/s | physics steps/s | compile s (cold / warm cache) | peak GPU GiB | Exp. 1 eval at this rate |")
     print("|---|---|---|---|---|---|---|")
     for r in records:
-        hours = EXP1_POLICY_STEPS / r["policy_steps_per_s"] / 60
+        minutes = EXP1_POLICY_STEPS / r["policy_steps_per_s"] / 60
         print(f"| {r['policy']} | {r['rollouts']:,} | {r['policy_steps_per_s']:,.0f} | {r['physics_steps_per_s']:,.0f} | "
-              f"{r['compile_cold_s']:.1f} / {r.get('compile_warm_cache_s', float('nan')):.1f} | {r.get('peak_gpu_memory_gib', float('nan')):.2f} | {hours:.1f} min |")
+              f"{r['compile_cold_s']:.1f} / {r.get('compile_warm_cache_s', float('nan')):.1f} | {r.get('peak_gpu_memory_gib', float('nan')):.2f} | {minutes:.1f} min |")
     if args.out:
         with open(args.out, "w") as f:
             json.dump({"device": device, "records": records}, f, indent=1)
