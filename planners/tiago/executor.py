@@ -11,6 +11,8 @@ Every skill drives position servos at the 20 Hz control rate (10 physics steps o
 - align: the arm to the pre-push configuration beside the block (fingers at the push opening);
 - push: a PushSkill (default ScriptedPush, open loop), then the planned retreat home.
 Each push's outcome (the block within 5 cm of its goal and inside the region) is recorded.
+An optional observer `on_step(model, data)` sees the state after the reset and after every control
+step (to record frames or trajectories); it must not change `data`.
 """
 
 from __future__ import annotations
@@ -75,10 +77,12 @@ class ExecutionResult:
 
 
 class Executor:
-    def __init__(self, scene: Scene, config: ExecutionConfig = ExecutionConfig(), push_skill: Callable[[], PushSkill] = ScriptedPush):
+    def __init__(self, scene: Scene, config: ExecutionConfig = ExecutionConfig(), push_skill: Callable[[], PushSkill] = ScriptedPush,
+                 on_step: Callable[[mujoco.MjModel, mujoco.MjData], None] | None = None):
         self.scene = scene
         self.config = config
         self.push_skill = push_skill
+        self.on_step = on_step
         self.model = scene.model()
         self.data = mujoco.MjData(self.model)
         m = self.model
@@ -98,6 +102,7 @@ class Executor:
         mujoco.mj_resetDataKeyframe(self.model, self.data, self.model.key("init").id)
         mujoco.mj_forward(self.model, self.data)
         self.held = None
+        self._observe()
         result = ExecutionResult()
         for step in plan.steps:
             getattr(self, f"_{step.name}")(step, result)
@@ -175,6 +180,11 @@ class Executor:
                 mujoco.mj_step(self.model, self.data)
                 self._attach()
         result.control_steps += 1
+        self._observe()
+
+    def _observe(self) -> None:
+        if self.on_step is not None:
+            self.on_step(self.model, self.data)
 
     def _attach(self) -> None:
         name, T_ee_obj = self.held
