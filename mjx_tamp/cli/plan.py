@@ -16,6 +16,10 @@ def register(subparsers) -> None:
     p.add_argument("--seed", type=int, default=0, help="scene and stream sampling seed")
     p.add_argument("--budget", type=float, default=DEFAULT_BUDGET_S, metavar="SECONDS", help="wall-clock budget")
     p.add_argument("--execute", action="store_true", help="run the plan in MuJoCo and report the pushes")
+    p.add_argument("--push", default="scripted", metavar="scripted|RUN_DIR",
+                   help="push skill for --execute: the scripted push or a trained run (closed loop)")
+    p.add_argument("--push-epoch", type=int, help="checkpoint of --push RUN_DIR (default: the latest)")
+    p.add_argument("--push-seed-index", type=int, default=0, help="which seed of --push RUN_DIR acts")
     add_json_flag(p)
     p.set_defaults(func=run)
 
@@ -40,11 +44,14 @@ def run(args) -> int:
     lines += [f"  stream {name}: {calls} calls, {stats.stream_failures.get(name, 0)} failed, {stats.stream_time_s[name]:.2f} s"
               for name, calls in sorted(stats.stream_calls.items())]
     if args.execute and plan.solved:
+        from mjx_tamp.skills import SkillLibrary
         from planners.tiago.executor import Executor
 
-        result = Executor(scene).run(plan)
+        library = SkillLibrary(push=args.push, epoch=args.push_epoch, seed_index=args.push_seed_index)
+        result = Executor(scene, push_skill=library.push_factory()).run(plan)
         record["execution"] = {
             "task_success": result.task_success,
+            "push_skill": args.push,
             "pushes": [{"obj": p.obj, "error_m": p.error_m, "in_region": p.in_region, "success": p.success} for p in result.pushes],
         }
         lines.append(f"executed: task {'succeeded' if result.task_success else 'failed'}; pushes: "
