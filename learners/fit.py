@@ -1,6 +1,7 @@
 """The host training loop: resumable runs with checkpoints, per-epoch losses and progress.
 
-A run directory holds `config.json` (the resolved configuration), `losses.csv` and `checkpoints/`.
+A run directory holds `config.json` (the resolved configuration), `losses.csv`, `losses.png` (train and
+validation loss vs epoch, redrawn at each checkpoint) and `checkpoints/`.
 Calling `fit` again on the same directory resumes from its last checkpoint.
 """
 
@@ -18,10 +19,13 @@ from tqdm.auto import tqdm
 from learners import config as config_io
 from learners.checkpoint import Checkpoints, checkpoint_meta
 from learners.config import TrainConfig
+from learners.curves import plot_history
 from learners.dataset import load_dataset
 from learners.errors import LearnerError, NonFiniteLossError
 from learners.history import History
 from learners.train import programs, seed_keys, spec_of
+
+LOSS_PANELS = {"loss": ("train_loss", "valid_loss")}  # losses.png: y label → losses.csv columns
 
 
 @dataclasses.dataclass(frozen=True)
@@ -75,6 +79,7 @@ def fit(config: TrainConfig, out_dir: str | Path, progress: bool = True,
             _check_finite(metrics, epoch, ckpts)
             if epoch % config.checkpoint_every == 0 or epoch == config.epochs:
                 ckpts.save(epoch, runners, checkpoint_meta(config, epoch, spec, dataset.action_dim))
+                plot_history(out / "losses.csv", out / "losses.png", LOSS_PANELS, title=config.algo.name)
             steps_per_s = config.seeds * config.steps_per_epoch / (time.perf_counter() - tic)
             bar.set_postfix(train=f"{metrics['train/loss'].mean():.4g}",
                             valid=f"{metrics['valid/loss'].mean():.4g}", steps_s=f"{steps_per_s:.0f}")

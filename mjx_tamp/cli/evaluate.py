@@ -17,7 +17,8 @@ def register(subparsers) -> None:
     p.add_argument("--epochs", type=int, nargs="*", help="checkpoint epochs (default: all)")
     p.add_argument("--horizon", type=int, default=200, help="control steps per episode (20 Hz)")
     p.add_argument("--seed", type=int, default=0, help="seeds the policies' sampling (BCQ)")
-    p.add_argument("--out", help="folder for <policy>_episodes.csv and <policy>_summary.json (default: RUN_DIR/eval)")
+    p.add_argument("--out", help="folder for <policy>_episodes.csv, <policy>_summary.json and, for a run, "
+                                 "<policy>_success.png (default: RUN_DIR/eval)")
     add_json_flag(p)
     p.set_defaults(func=run)
 
@@ -37,8 +38,12 @@ def run(args) -> int:
         out = Path(args.out or Path(args.run_dir) / "eval")
     csv_path, json_path = evaluation.write(out)
     record = evaluation.summary() | {"csv": str(csv_path), "json": str(json_path), "backend": args.backend}
+    written = f"{csv_path} and {json_path}"
+    if not args.scripted:
+        record["png"] = str(evaluation.plot(out))
+        written = f"{csv_path}, {json_path} and {record['png']}"
     per_ckpt = ", ".join(f"{e}: {r:.2f}" for e, r in zip(evaluation.epochs, record["success_rate_per_checkpoint"]))
     emit(args, record, f"{evaluation.policy}: success {record['success_rate']:.3f} over {record['episodes']} episodes "
                        f"(per checkpoint {per_ckpt}); physics failures {record['physics_failures']}\n"
-                       f"wrote {csv_path} and {json_path}")
+                       f"wrote {written}")
     return 0

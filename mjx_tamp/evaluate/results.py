@@ -1,4 +1,4 @@
-"""Evaluation results as files: one CSV row per episode, one JSON summary.
+"""Evaluation results as files: one CSV row per episode, one JSON summary, a success-vs-checkpoint PNG.
 
 `success` is the paper's push success (the object came within 5 cm of the goal within the horizon:
 robomimic's terminate-on-success rollouts); `final_success` asks the same of the last step.
@@ -61,3 +61,13 @@ class Evaluation:
                             f"{self.final_distance_m[c, s, i]:.5f}", int(self.steps[c, s, i]), int(self.failed[c, s, i])])
         json_path.write_text(json.dumps(self.summary()))
         return csv_path, json_path
+
+    def plot(self, out_dir: str | Path) -> Path:
+        """<policy>_success.png: success rates vs checkpoint, median over seeds with the range as a band."""
+        from learners.curves import plot_seed_curves
+
+        rates = {"success": self.success.mean(axis=2), "final success": self.final_success.mean(axis=2)}  # [C, S]
+        return plot_seed_curves(Path(out_dir) / f"{self.policy}_success.png", np.asarray(self.epochs),
+                                {"success rate": rates},
+                                xlabel="checkpoint (epoch; TQC: episodes per seed)",
+                                title=f"{self.policy} on {self.success.shape[2]} instances")

@@ -3,6 +3,7 @@
 A run directory holds
 - config.json: the resolved OnlineConfig,
 - metrics.csv: one row per (round, seed) (learners.history.History; its `epoch` column is the round),
+- metrics.png: success rates and losses vs round (median over seeds, band min-max), redrawn at each checkpoint,
 - checkpoints/<episodes>/: every seed's TQC state after that many episodes per seed, all kept, for
   evaluation (learners.tqc_checkpoint.load_tqc_checkpoint),
 - resume/<episodes>/: the latest whole training carry (replay buffers included).
@@ -23,6 +24,7 @@ import numpy as np
 from tqdm.auto import tqdm
 
 from learners.checkpoint import Checkpoints
+from learners.curves import plot_history
 from learners.errors import NonFiniteLossError
 from learners.history import History
 from learners.tqc_checkpoint import tqc_meta
@@ -32,6 +34,8 @@ from mjx_tamp.online.config import OnlineConfig, OnlineConfigError
 from mjx_tamp.online.program import Programs
 
 SUMMED = ("_steps", "_episodes", "fallen", "failed")  # metric names (suffixes) that add up over rounds
+CURVE_PANELS = {"success rate": ("success_rate", "final_success_rate"),  # metrics.png: y label → columns
+                "critic loss": ("critic_loss",), "actor loss": ("actor_loss",)}
 
 
 @dataclasses.dataclass(frozen=True)
@@ -87,6 +91,8 @@ def fit(config: OnlineConfig, progs: Programs, out_dir: str | Path, progress: bo
                 resume.save(episodes, runners, meta)
                 for saving in (ckpts, resume):  # orbax copies to host in the background, and the
                     saving.manager.wait_until_finished()  # next round donates these arrays
+                plot_history(out / "metrics.csv", out / "metrics.png", CURVE_PANELS,
+                             xlabel=f"round ({config.envs} episodes per seed)", title="tqc")
             rate = config.seeds * config.envs * config.horizon / (time.perf_counter() - tic)
             bar.set_postfix(success=f"{metrics['success_rate'].mean():.2f}", steps_s=f"{rate:.0f}")
             bar.update(config.envs)
