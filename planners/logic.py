@@ -3,17 +3,18 @@
 from __future__ import annotations
 
 from collections import defaultdict
-from collections.abc import Iterable, Iterator
+from collections.abc import Collection, Iterable, Iterator
 from dataclasses import dataclass
 
 from planners.pddl import EQUALITY, Atom, Domain, Literal
 
 
 class Facts:
-    """A set of ground atoms indexed by predicate."""
+    """A set of ground atoms indexed by predicate, iterated in insertion order (dicts, not sets: the
+    order of string hashes changes with every interpreter, and matching order steers the search)."""
 
     def __init__(self, atoms: Iterable[Atom] = ()):
-        self._by_pred: dict[str, set[tuple[str, ...]]] = defaultdict(set)
+        self._by_pred: dict[str, dict[tuple[str, ...], None]] = defaultdict(dict)
         for atom in atoms:
             self.add(atom)
 
@@ -22,17 +23,17 @@ class Facts:
         args = self._by_pred[atom.pred]
         if atom.args in args:
             return False
-        args.add(atom.args)
+        args[atom.args] = None
         return True
 
     def discard(self, atom: Atom) -> None:
-        self._by_pred[atom.pred].discard(atom.args)
+        self._by_pred[atom.pred].pop(atom.args, None)
 
     def __contains__(self, atom: Atom) -> bool:
         return atom.args in self._by_pred.get(atom.pred, ())
 
-    def args_of(self, pred: str) -> set[tuple[str, ...]]:
-        return self._by_pred.get(pred, set())
+    def args_of(self, pred: str) -> Collection[tuple[str, ...]]:
+        return self._by_pred.get(pred, {}).keys()
 
     def atoms(self) -> Iterator[Atom]:
         for pred, tuples in self._by_pred.items():
@@ -42,7 +43,7 @@ class Facts:
     def copy(self) -> Facts:
         out = Facts()
         for pred, tuples in self._by_pred.items():
-            out._by_pred[pred] = set(tuples)
+            out._by_pred[pred] = dict(tuples)
         return out
 
 
@@ -105,17 +106,31 @@ def _join(joins, checks, facts: Facts, state, binding):
     # Join the literal with the fewest candidate facts first.
     literal = min(joins, key=lambda l: len(facts.args_of(l.atom.pred)))
     rest = [l for l in joins if l is not literal]
-    pattern = literal.atom.args
+    fixed, same, free = _pattern(literal.atom.args, binding)
     for args in facts.args_of(literal.atom.pred):
-        extended = dict(binding)
-        for term, value in zip(pattern, args):
-            if is_variable(term):
-                if extended.setdefault(term, value) != value:
-                    break
-            elif term != value:
-                break
-        else:
+        if all(args[i] == v for i, v in fixed) and all(args[i] == args[j] for i, j in same):
+            extended = dict(binding)
+            for i, var in free:
+                extended[var] = args[i]
             yield from _join(rest, checks, facts, state, extended)
+
+
+def _pattern(pattern: tuple[str, ...], binding: dict[str, str]):
+    """A literal's arguments under `binding` as checks on a fact's arguments: (position, value) pairs
+    that must match, (position, earlier position) pairs of a repeated free variable, and the
+    (position, variable) pairs that the fact binds."""
+    fixed, same, free, first = [], [], [], {}
+    for i, term in enumerate(pattern):
+        if not is_variable(term):
+            fixed.append((i, term))
+        elif term in binding:
+            fixed.append((i, binding[term]))
+        elif term in first:
+            same.append((i, first[term]))
+        else:
+            first[term] = i
+            free.append((i, term))
+    return fixed, same, free
 
 
 @dataclass(frozen=True)

@@ -28,7 +28,7 @@ def failed_pred(pred: str) -> str:
 
 def render_domain(domain: Domain, inverted: frozenset[str] = frozenset()) -> str:
     """The domain; `inverted` names the negated-only test predicates to write as `failed-` facts."""
-    arities = dict(domain.predicates) | {failed_pred(p): domain.predicates[p] for p in inverted}
+    arities = dict(domain.predicates) | {failed_pred(p): domain.predicates[p] for p in sorted(inverted)}
     predicates = [f"({p} {' '.join(f'?x{i}' for i in range(n))})".replace(" )", ")") for p, n in arities.items()]
     functions = ["(total-cost)"] + [f"({cost_function(a)} {' '.join(a.params)})".replace(" )", ")") for a in domain.actions]
     requirements = sorted(set(domain.requirements) | {":action-costs"})

@@ -13,7 +13,7 @@ import sys
 from mjx_tamp.errors import MjxTampError
 
 # Sub-command modules under mjx_tamp.cli, in the order `--help` lists them.
-COMMANDS = ("scene", "plan", "collect", "dataset", "instances", "train", "evaluate")
+COMMANDS = ("scene", "plan", "collect", "dataset", "instances", "train", "evaluate", "render")
 
 
 def build_parser() -> argparse.ArgumentParser:

@@ -64,8 +64,11 @@ class CollisionChecker:
         geom in `only` count. Pairs are ordered low id first."""
         mujoco.mj_collision(self.model, self.data)
         found = []
+        if self.data.ncon == 0:
+            return found
         contact = self.data.contact
-        for k in range(self.data.ncon):
+        loosest = max(clearance_m, -self.tolerance_m) if keep_clear else -self.tolerance_m
+        for k in np.flatnonzero(contact.dist < loosest):  # most contacts are only within the margin
             g1, g2 = sorted((int(contact.geom1[k]), int(contact.geom2[k])))
             limit = clearance_m if (g1, g2) in keep_clear else -self.tolerance_m
             if contact.dist[k] >= limit:

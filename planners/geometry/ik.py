@@ -1,20 +1,25 @@
 """Inverse kinematics with mink: a site pose target over a chosen subset of joints.
 
-Joints outside `free_joints` are held exactly (mink DofFreezingTask as an equality constraint); a
-posture task pulls the free joints toward a nominal configuration (regularisation); joint limits are
-mink's ConfigurationLimit. The solve is a fixed number of differential-IK steps at most, so its time
-is bounded.
+Each step solves mink's differential-IK QP (frame task with Levenberg-Marquardt damping, posture task
+toward a nominal configuration, mink's ConfigurationLimit bounds) over the free joints only: the other
+joints are held exactly, which is the QP mink builds with a DofFreezingTask equality constraint, with
+those variables eliminated (a 7-9 variable QP instead of one over every dof of the scene, and no
+equality rows), solved with DAQP. The solve is a fixed number of steps at most, so its time is bounded.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
 
+import daqp
 import mink
 import mujoco
 import numpy as np
 
+from mjx_tamp.errors import PlanningError
 from planners.geometry.frames import rotation_angle
+
+_UNBOUNDED = 1e30  # DAQP's infinity
 
 
 @dataclass(frozen=True)
@@ -28,33 +33,45 @@ class IkConfig:
     damping: float = 1e-4  # Levenberg-Marquardt damping of the QP
 
 
+@dataclass(frozen=True)
+class _FreeDofs:
+    """The free joints' dofs (= qpos addresses: hinge and slide joints) and their position limits."""
+
+    dofs: np.ndarray
+    qpos: np.ndarray
+    lower: np.ndarray  # [rad] or [m]; -inf where unlimited
+    upper: np.ndarray
+    no_rows: np.ndarray  # (0, n): DAQP's general-constraint matrix (bounds only)
+
+
 class SiteIk:
     """Differential IK for one site of `model` (any model, e.g. a mobile manipulator scene)."""
 
     def __init__(self, model: mujoco.MjModel, site: str, config: IkConfig = IkConfig()):
         self.model = model
         self.site = site
+        self.site_id = model.site(site).id
         self.config = config
         self.configuration = mink.Configuration(model)
         self.frame_task = mink.FrameTask(
             site, "site", position_cost=1.0, orientation_cost=config.orientation_cost, lm_damping=1.0
         )
-        self.posture_task = mink.PostureTask(model, cost=config.posture_cost)
-        self.limits = [mink.ConfigurationLimit(model)]
-        self._freeze_cache: dict[tuple[str, ...], mink.DofFreezingTask] = {}
+        self.limit = mink.ConfigurationLimit(model)
+        self._free_cache: dict[tuple[str, ...], _FreeDofs] = {}
 
-    def _freeze(self, free_joints: tuple[str, ...]) -> mink.DofFreezingTask:
-        task = self._freeze_cache.get(free_joints)
-        if task is None:
-            free_dofs = set()
-            for name in free_joints:
-                joint = self.model.joint(name)
-                width = {0: 6, 1: 3, 2: 1, 3: 1}[int(joint.type[0])]
-                free_dofs.update(range(int(joint.dofadr[0]), int(joint.dofadr[0]) + width))
-            frozen = [i for i in range(self.model.nv) if i not in free_dofs]
-            task = mink.DofFreezingTask(self.model, dof_indices=frozen)
-            self._freeze_cache[free_joints] = task
-        return task
+    def _free(self, free_joints: tuple[str, ...]) -> _FreeDofs:
+        free = self._free_cache.get(free_joints)
+        if free is None:
+            joints = [self.model.joint(name) for name in free_joints]
+            scalar = (mujoco.mjtJoint.mjJNT_HINGE, mujoco.mjtJoint.mjJNT_SLIDE)
+            if any(int(j.type[0]) not in scalar for j in joints):
+                raise PlanningError(f"IK joints {free_joints} must be hinge or slide joints")
+            qpos = np.array([int(j.qposadr[0]) for j in joints])
+            lower = np.where(self.limit.lower[qpos] <= -mujoco.mjMAXVAL, -np.inf, self.limit.lower[qpos])
+            upper = np.where(self.limit.upper[qpos] >= mujoco.mjMAXVAL, np.inf, self.limit.upper[qpos])
+            free = _FreeDofs(np.array([int(j.dofadr[0]) for j in joints]), qpos, lower, upper, np.zeros((0, len(joints))))
+            self._free_cache[free_joints] = free
+        return free
 
     def solve(
         self,
@@ -65,28 +82,40 @@ class SiteIk:
     ) -> np.ndarray | None:
         """A qpos whose site pose matches `T_world_target` within tolerance, or None."""
         cfg = self.config
-        self.configuration.update(np.array(q_init, dtype=float))
+        free = self._free(tuple(free_joints))
+        configuration = self.configuration
+        configuration.update(np.array(q_init, dtype=float))
+        qpos = configuration.data.qpos
         target = mink.SE3.from_rotation_and_translation(
             mink.SO3.from_matrix(T_world_target[:3, :3]), T_world_target[:3, 3]
         )
         self.frame_task.set_target(target)
-        self.posture_task.set_target(q_init if q_nominal is None else q_nominal)
-        freeze = [self._freeze(tuple(free_joints))]
-        tasks = [self.frame_task, self.posture_task]
+        q_posture = np.asarray(q_init if q_nominal is None else q_nominal, dtype=float)[free.qpos]
+        n = len(free.dofs)
+        w = cfg.posture_cost
+        gain = self.limit.gain
         for _ in range(cfg.max_iters):
-            velocity = mink.solve_ik(
-                self.configuration, tasks, cfg.dt_s, "daqp", damping=cfg.damping, limits=self.limits, constraints=freeze
-            )
-            self.configuration.integrate_inplace(velocity, cfg.dt_s)
+            J_w, e_w, mu = self.frame_task.compute_qp_residual(configuration)
+            J = J_w[:, free.dofs]
+            q = qpos[free.qpos]
+            H = J.T @ J
+            H.flat[:: n + 1] += w * w + cfg.damping + mu
+            c = -(e_w @ J) + w * w * (q - q_posture)
+            upper = np.minimum(gain * (free.upper - q), _UNBOUNDED)
+            lower = np.maximum(-gain * (q - free.lower), -_UNBOUNDED)
+            dq, _, exitflag, _ = daqp.solve(H, c, free.no_rows, upper, lower)
+            if exitflag <= 0:
+                return None
+            qpos[free.qpos] = q + dq
+            configuration.update()
             if self._converged(T_world_target):
-                return self.configuration.q.copy()
+                return qpos.copy()
         return None
 
     def _converged(self, T_world_target: np.ndarray) -> bool:
         data = self.configuration.data
-        site = self.model.site(self.site).id
-        p_err = np.linalg.norm(data.site_xpos[site] - T_world_target[:3, 3])
+        p_err = np.linalg.norm(data.site_xpos[self.site_id] - T_world_target[:3, 3])
         if p_err > self.config.position_tol_m:
             return False
-        R = data.site_xmat[site].reshape(3, 3)
+        R = data.site_xmat[self.site_id].reshape(3, 3)
         return rotation_angle(R, T_world_target[:3, :3]) <= self.config.rotation_tol_rad

@@ -197,9 +197,9 @@ class TiagoStreams:
             return True
         stride = self.config.traj_check_stride
         for seg in traj.segments:
-            for q in list(seg.path[::stride]) + [seg.path[-1]]:
-                if not self.world.robot_ok(traj.base, q, seg.fingers_m, {o2: p2}, seg.held, only_obj=o2):
-                    return False
+            ok = self.world.arm_checker(traj.base, seg.fingers_m, {o2: p2}, seg.held, only_obj=o2)
+            if not all(ok(q) for q in [*seg.path[::stride], seg.path[-1]]):
+                return False
         return True
 
     # -- helpers -----------------------------------------------------------------------------
@@ -316,7 +316,7 @@ class TiagoStreams:
         """Arm path home -> above the contact pose -> contact pose, and the row where the straight
         descent starts; or None."""
         w = self.world
-        ok = lambda q: w.robot_ok(base, q, fingers_m, obstacles)  # noqa: E731
+        ok = w.arm_checker(base, fingers_m, obstacles)
         if not ok(q_contact):
             return None
         solved = self._solve(base, self._lifted(T_contact), w.arm_ik_joints, q_contact)
@@ -325,7 +325,7 @@ class TiagoStreams:
         descent = interpolate(solved[1], q_contact, JOINT_STEP_RAD)
         if not path_is_valid(ok, descent):
             return None
-        clear = lambda q: w.robot_ok(base, q, fingers_m, obstacles, clearance_m=self.config.transit_clearance_m)  # noqa: E731
+        clear = w.arm_checker(base, fingers_m, obstacles, clearance_m=self.config.transit_clearance_m)
         transit = plan_joint_path(clear, w.home_arm, solved[1], w.arm_lower, w.arm_upper, self._time_limit(self.config.rrt_time_s), JOINT_STEP_RAD, self._seed())
         return None if transit is None else (np.vstack([transit, descent[1:]]), len(transit) - 1)
 
@@ -335,7 +335,7 @@ class TiagoStreams:
         solved = self._solve(base, self._lifted(w.ee_pose_at(base, q_contact)), w.arm_ik_joints, q_contact)
         if solved is None:
             return None
-        ok = lambda q: w.robot_ok(base, q, fingers_m, obstacles)  # noqa: E731
+        ok = w.arm_checker(base, fingers_m, obstacles)
         lift = interpolate(q_contact, solved[1], JOINT_STEP_RAD)
         if not path_is_valid(ok, lift):
             return None
@@ -348,7 +348,7 @@ class TiagoStreams:
         cfg, w = self.config, self.world
         held = (obj, np.linalg.inv(grasp.T_obj_ee))
         approach = self._approach(base, q_grasp, pose.T_world_obj @ grasp.T_obj_ee, {obj: pose}, FINGERS_OPEN_M)
-        if approach is None or not path_is_valid(lambda q: w.robot_ok(base, q, cfg.held_fingers_m, held=held), approach[0]):
+        if approach is None or not path_is_valid(w.arm_checker(base, cfg.held_fingers_m, held=held), approach[0]):
             return None
         return self._traj("grasp", obj, base, (Segment(approach[0], cfg.held_fingers_m, held, approach[1]),))
 
@@ -365,8 +365,8 @@ class TiagoStreams:
             return None
         push = joint_interpolation(q_align, q_push_end, n_steps)
         held = (obj, np.linalg.inv(align.T_world_ee) @ align.start.T_world_obj)
-        if self._push_deviation(base, push) > cfg.max_push_deviation_m or not all(
-            w.robot_ok(base, q, cfg.push_fingers_m, held=held, held_on_table=True) for q in push
+        if self._push_deviation(base, push) > cfg.max_push_deviation_m or not path_is_valid(
+            w.arm_checker(base, cfg.push_fingers_m, held=held, held_on_table=True), push
         ):
             return None
         approach = self._approach(base, q_align, align.T_world_ee, {obj: align.start}, cfg.push_fingers_m)

@@ -8,13 +8,14 @@ the table and each other. Blocks that a query does not involve are parked below 
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+import math
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 
 import mujoco
 import numpy as np
 
-from models.robot import ARM_JOINTS, BASE_JOINTS, EE_SITE, FINGER_JOINTS, GRIPPER_GEOMS, TORSO_JOINT
+from models.robot import ARM_JOINTS, BASE_GEOM, BASE_JOINTS, EE_SITE, FINGER_JOINTS, GRIPPER_GEOMS, TORSO_JOINT
 from models.scene import Scene
 from planners.geometry.collision import CollisionChecker, planning_model
 from planners.geometry.frames import make_T, yaw_quat
@@ -33,6 +34,7 @@ BASE_RADIUS_M = 0.27
 BASE_LIMIT_M = 2.5
 PARK_Z_M = -10.0  # parked blocks, spaced along x
 PAIR_MARGIN_M = 0.03  # contacts are reported this far out, so queries can ask for clearance
+BASE_SHORTCUT_BAND_M = 1e-4  # base_ok's planar shortcut stays this far inside the exact collision boundary
 
 
 def planning_pairs(object_geoms: tuple[str, ...]) -> list[tuple[str, str]]:
@@ -102,26 +104,27 @@ class TiagoWorld:
         self.q_init = home.copy()
         self.home_arm = home[self.arm_adr].copy()
         self.base_init = BaseConf(float(home[self.base_adr[0]]), float(home[self.base_adr[1]]), float(home[self.base_adr[2]]), float(home[self.torso_adr]))
-        self._park = {name: np.array([3.0 + 0.5 * i, 0.0, PARK_Z_M]) for i, name in enumerate(self.objects)}
+        self._q_parked = self.q_init.copy()  # every block parked
+        for i, adr in enumerate(self.obj_adr.values()):
+            self._q_parked[adr:adr + 7] = (3.0 + 0.5 * i, 0.0, PARK_Z_M, 1.0, 0.0, 0.0, 0.0)
+        self._query_sets: dict[tuple, tuple] = {}  # robot_ok's geom sets per kind of query
         self.arm_ik_joints = ARM_JOINTS
         self.reach_ik_joints = ("base_yaw", TORSO_JOINT, *ARM_JOINTS)
         self.checker.data.qpos[:] = self.q_init
         self.gripper = gripper_geometry(m, self.checker.data, self.ee_site)
+        self._base_cut_m = self._base_penetration_distance()
 
     # -- configurations ----------------------------------------------------------------------
     def qpos(self, base: BaseConf, arm: np.ndarray, fingers_m: float, objects: Mapping[str, ObjPose] = {}) -> np.ndarray:
         """Scene qpos with the robot at (base, arm, fingers) and blocks at `objects`, others parked."""
-        q = self.q_init.copy()
-        q[self.base_adr] = base.xy_yaw
+        q = self._q_parked.copy()
+        q[self.base_adr] = (base.x, base.y, base.yaw)
         q[self.torso_adr] = base.torso
         q[self.arm_adr] = arm
         q[self.finger_adr] = fingers_m
-        for name, adr in self.obj_adr.items():
-            pose = objects.get(name)
-            if pose is None:
-                q[adr:adr + 3], q[adr + 3:adr + 7] = self._park[name], (1.0, 0.0, 0.0, 0.0)
-            else:
-                q[adr:adr + 3], q[adr + 3:adr + 7] = pose.p_world, yaw_quat(pose.yaw)
+        for name, pose in objects.items():
+            adr = self.obj_adr[name]
+            q[adr:adr + 3], q[adr + 3:adr + 7] = pose.p_world, yaw_quat(pose.yaw)
         return q
 
     def T_world_ee(self) -> np.ndarray:
@@ -149,32 +152,82 @@ class TiagoWorld:
         `obstacles` blocks, which it must also stay `clearance_m` away from. `held` = (block,
         T_ee_obj), which may sink into the table when `held_on_table` (a pushed block slides on it);
         with `only_obj`, only contacts with that block count."""
-        checker = self.checker
-        checker.update(self.qpos(base, arm, fingers_m, obstacles))
+        return self.arm_checker(base, fingers_m, obstacles, held, only_obj, held_on_table, clearance_m)(arm)
+
+    def arm_checker(
+        self,
+        base: BaseConf,
+        fingers_m: float,
+        obstacles: Mapping[str, ObjPose] = {},
+        held: tuple[str, np.ndarray] | None = None,
+        only_obj: str | None = None,
+        held_on_table: bool = False,
+        clearance_m: float = 0.0,
+    ) -> Callable[[np.ndarray], bool]:
+        """robot_ok(base, arm, ...) as a function of the arm configuration alone: everything else is
+        prepared once (for motion planners and path checks, which ask thousands of times)."""
+        checker, data = self.checker, self.checker.data
+        q = self.qpos(base, self.home_arm, fingers_m, obstacles)
+        key = (frozenset(obstacles), None if held is None else held[0], only_obj, held_on_table, clearance_m > 0)
+        sets = self._query_sets.get(key)
+        if sets is None:
+            sets = self._query_sets[key] = self._geom_sets(*key)
+        arm_adr = self.arm_adr
+
+        def ok(arm: np.ndarray) -> bool:
+            data.qpos[:] = q
+            data.qpos[arm_adr] = arm
+            checker.update()
+            if held is not None:
+                name, T_ee_obj = held
+                T = self.T_world_ee() @ T_ee_obj
+                adr = self.obj_adr[name]
+                data.qpos[adr:adr + 3] = T[:3, 3]
+                mujoco.mju_mat2Quat(data.qpos[adr + 3:adr + 7], T[:3, :3].ravel())
+                checker.update()
+            return not checker.in_collision(*sets, clearance_m)
+
+        return ok
+
+    def _geom_sets(self, obstacles: frozenset[str], held: str | None, only_obj: str | None, held_on_table: bool,
+                   keep_clear: bool) -> tuple:
+        """robot_ok's (ignore, only, allowed, keep_clear) geom sets for one kind of query."""
         allowed = frozenset()
         if held is not None:
-            name, T_ee_obj = held
-            T = self.T_world_ee() @ T_ee_obj
-            adr = self.obj_adr[name]
-            checker.data.qpos[adr:adr + 3] = T[:3, 3]
-            mujoco.mju_mat2Quat(checker.data.qpos[adr + 3:adr + 7], T[:3, :3].ravel())
-            checker.update()
-            g = self.obj_geom[name]
+            g = self.obj_geom[held]
             touching = self.gripper_geoms | ({self.table_geom} if held_on_table else set())
             allowed = frozenset(tuple(sorted((g, f))) for f in touching)
-        ignore = frozenset(self.obj_geom[n] for n in self.objects if n not in obstacles and (held is None or n != held[0]))
+        ignore = frozenset(self.obj_geom[n] for n in self.objects if n not in obstacles and n != held)
         only = None
         if only_obj is not None:
             only = frozenset({self.obj_geom[only_obj]})
             ignore = ignore | {self.table_geom}
-        keep_clear = frozenset()
-        if clearance_m > 0:
-            keep_clear = frozenset(tuple(sorted((self.obj_geom[n], g))) for n in obstacles for g in self.arm_geom_ids)
-        return not checker.in_collision(ignore, only, allowed, keep_clear, clearance_m)
+        clear = frozenset()
+        if keep_clear:
+            clear = frozenset(tuple(sorted((self.obj_geom[n], g))) for n in obstacles for g in self.arm_geom_ids)
+        return ignore, only, allowed, clear
 
     def base_ok(self, xy_yaw: np.ndarray, torso: float) -> bool:
-        """The base with the arm at home, against the table and itself."""
+        """The base with the arm at home, against the table and itself. A base whose capsule certainly
+        penetrates the table (planar distance, see _base_penetration_distance) is answered without a
+        collision query: the same answer, several times faster."""
+        if self._base_cut_m is not None and self.table_distance_xy(xy_yaw[0], xy_yaw[1]) < self._base_cut_m:
+            return False
         return self.robot_ok(BaseConf(*xy_yaw, torso), self.home_arm, FINGERS_OPEN_M)
+
+    def _base_penetration_distance(self) -> float | None:
+        """Planar distance [m] of the base centre from the table below which the base capsule penetrates
+        the table deeper than the checker's tolerance (less a safety band), or None when the base geom
+        is not a vertical capsule within the table's height (then base_ok always queries)."""
+        m, d = self.model, self.checker.data
+        mujoco.mj_kinematics(m, d)
+        g = self.checker.geom_id(BASE_GEOM)
+        radius, half_length = m.geom_size[g, :2]
+        z, axis_z = d.geom_xpos[g, 2], abs(d.geom_xmat[g, 8])
+        vertical = m.geom_type[g] == mujoco.mjtGeom.mjGEOM_CAPSULE and axis_z > 1.0 - 1e-9
+        if not vertical or z - half_length < 0.0 or z + half_length > self.scene.table.top_z:
+            return None
+        return float(radius - self.checker.tolerance_m - BASE_SHORTCUT_BAND_M)
 
     def poses_clear(self, a: ObjPose, b: ObjPose, clearance_m: float) -> bool:
         """Blocks at `a` and `b` are at least `clearance_m` apart."""
@@ -185,10 +238,15 @@ class TiagoWorld:
         return dist >= clearance_m
 
     # -- table geometry ----------------------------------------------------------------------
-    def base_clear_of_table(self, xy: np.ndarray, margin_m: float) -> bool:
+    def table_distance_xy(self, x: float, y: float) -> float:
+        """Planar distance [m] of the point (x, y) from the table's footprint (0 above it)."""
         table = self.scene.table
-        d = np.abs(np.asarray(xy) - np.asarray(table.center_xy)) - 0.5 * np.asarray(table.size_xy)
-        outside = float(np.linalg.norm(np.maximum(d, 0.0)))
+        dx = abs(x - table.center_xy[0]) - 0.5 * table.size_xy[0]
+        dy = abs(y - table.center_xy[1]) - 0.5 * table.size_xy[1]
+        return math.hypot(max(dx, 0.0), max(dy, 0.0))
+
+    def base_clear_of_table(self, xy: np.ndarray, margin_m: float) -> bool:
+        outside = self.table_distance_xy(xy[0], xy[1])
         return outside >= BASE_RADIUS_M + margin_m and bool(np.all(np.abs(xy) <= BASE_LIMIT_M - BASE_RADIUS_M))
 
     @property

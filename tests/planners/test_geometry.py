@@ -49,6 +49,33 @@ def test_ik_reaches_a_reachable_pose_and_keeps_frozen_joints(checker):
     np.testing.assert_allclose(q[:3], q_start[:3], atol=1e-12)  # the base is frozen
 
 
+def test_ik_step_is_minks_qp_with_the_other_joints_frozen(checker):
+    """The reduced QP (free joints only, limits as bounds) takes mink's step with a DofFreezingTask."""
+    import mink
+
+    from planners.geometry.ik import IkConfig
+
+    model, cfg = checker.model, IkConfig(max_iters=1)
+    q_start = arm_qpos(checker, 2.95, 0.3)  # j1 near its limit: the bound is active
+    q_start[:3] = 0.1, -0.2, 0.3
+    T = make_T(np.array([0.1 + 0.6 * np.cos(3.7), -0.2 + 0.6 * np.sin(3.7), 0.5]))  # j1 would pass its limit
+    ik = SiteIk(model, "tip", cfg)
+    ik.solve(q_start, T, ("j1", "j2"))
+    ours = ik.configuration.data.qpos.copy()
+
+    configuration = mink.Configuration(model, q_start)
+    frame = mink.FrameTask("tip", "site", position_cost=1.0, orientation_cost=cfg.orientation_cost, lm_damping=1.0)
+    frame.set_target(mink.SE3.from_rotation_and_translation(mink.SO3.from_matrix(T[:3, :3]), T[:3, 3]))
+    posture = mink.PostureTask(model, cost=cfg.posture_cost)
+    posture.set_target(q_start)
+    frozen = [model.joint(n).dofadr[0] for n in ("base_x", "base_y", "base_yaw")]
+    v = mink.solve_ik(configuration, [frame, posture], cfg.dt_s, "daqp", damping=cfg.damping,
+                      limits=[mink.ConfigurationLimit(model)], constraints=[mink.DofFreezingTask(model, dof_indices=frozen)])
+    configuration.integrate_inplace(v, cfg.dt_s)
+    assert ours[3] == pytest.approx(q_start[3] + 0.95 * (3.0 - q_start[3]))  # at mink's limit bound
+    np.testing.assert_allclose(ours, configuration.q, atol=1e-9)
+
+
 def test_ik_reports_unreachable_targets(checker):
     ik = SiteIk(checker.model, "tip")
     assert ik.solve(arm_qpos(checker, 0, 0), make_T(np.array([3.0, 0.0, 0.5])), ("j1", "j2")) is None

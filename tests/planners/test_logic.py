@@ -32,3 +32,13 @@ def test_simulate_reports_the_first_false_precondition():
     assert simulate(domain, init, [("move_base", ("q0", "q1", "t"))], [Literal(atom("atbconf q1"))]) is None
     violation = simulate(domain, init, [("move_base", ("q0", "q1", "t"))] * 2, [])
     assert violation.message.startswith("step 1") and violation.literal == Literal(atom("atbconf q0"))
+
+
+def test_facts_iterate_in_insertion_order_whatever_the_hash_seed():
+    """Matching order steers the solver's search; string hashes change with every interpreter."""
+    names = [f"p{i}" for i in range(50)]
+    facts = Facts([atom(f"pose a {n}") for n in names])
+    facts.discard(atom("pose a p7"))
+    expected = [{"?p": n} for n in names if n != "p7"]
+    assert list(match([Literal(atom("pose a ?p"))], facts)) == expected
+    assert [a.args[1] for a in facts.copy().atoms()] == [n for n in names if n != "p7"]
