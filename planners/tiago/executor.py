@@ -58,6 +58,13 @@ class PushOutcome:
     ctrl_start: np.ndarray
     steps: int
 
+    @classmethod
+    def measure(cls, scene: Scene, obj: str, p_world_goal: np.ndarray, p_world_final: np.ndarray,
+                qpos_start: np.ndarray, ctrl_start: np.ndarray, steps: int) -> "PushOutcome":
+        """The outcome of a push of `obj` toward `p_world_goal` that left it at `p_world_final`."""
+        return cls(obj, p_world_goal.copy(), p_world_final.copy(), float(np.linalg.norm(p_world_final[:2] - p_world_goal[:2])),
+                   block_in_region(scene, p_world_final), scene.region.contains_xy(p_world_goal[:2]), qpos_start, ctrl_start, steps)
+
     @property
     def success(self) -> bool:
         """Within 5 cm of the requested goal, and inside the region when the goal is."""
@@ -164,11 +171,7 @@ class Executor:
             self._control_step(result)
             n += 1
         self._settle(result)
-        p_final = self._obj_pos(traj.obj)
-        result.pushes.append(PushOutcome(
-            traj.obj, goal.copy(), p_final, float(np.linalg.norm(p_final[:2] - goal[:2])),
-            self._in_region(traj.obj), self.scene.region.contains_xy(goal[:2]), qpos_start, ctrl_start, n,
-        ))
+        result.pushes.append(PushOutcome.measure(self.scene, traj.obj, goal, self._obj_pos(traj.obj), qpos_start, ctrl_start, n))
         self._arm_along(retreat.path, result)
 
     # -- servo helpers -----------------------------------------------------------------------
@@ -250,8 +253,12 @@ class Executor:
         return self.data.qpos[adr:adr + 3].copy()
 
     def _in_region(self, name: str) -> bool:
-        p = self._obj_pos(name)
-        return bool(self.scene.region.contains_xy(p[:2]) and p[2] > self.scene.table.top_z)
+        return block_in_region(self.scene, self._obj_pos(name))
+
+
+def block_in_region(scene: Scene, p_world: np.ndarray) -> bool:
+    """A block's centre at `p_world` [m] is inside the goal region, above the table top."""
+    return bool(scene.region.contains_xy(p_world[:2]) and p_world[2] > scene.table.top_z)
 
 
 def _timed(path: np.ndarray, max_step_m: float, max_step_rad: float) -> list[np.ndarray]:

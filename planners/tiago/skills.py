@@ -32,12 +32,16 @@ class PushSkill(Protocol):
     def act(self, model: mujoco.MjModel, data: mujoco.MjData) -> np.ndarray | None: ...
 
 
+def scripted_actions(request: PushRequest) -> np.ndarray:
+    """(N, 7) the scripted push's actions: the planned joint target steps in action units, in [-1, 1]."""
+    return np.clip(np.diff(request.planned_targets, axis=0) / MAX_DQ_RAD, -1.0, 1.0)
+
+
 class ScriptedPush:
     """The paper's scripted push: the planned joint targets, one step per control step, open loop."""
 
     def start(self, model, data, request: PushRequest) -> None:
-        steps = np.diff(request.planned_targets, axis=0) / MAX_DQ_RAD
-        self._actions = list(np.clip(steps, -1.0, 1.0))
+        self._actions = list(scripted_actions(request))
 
     def act(self, model, data) -> np.ndarray | None:
         return self._actions.pop(0) if self._actions else None

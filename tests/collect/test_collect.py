@@ -13,15 +13,7 @@ import pytest
 from mjx_tamp.cli import main
 from mjx_tamp.collect.collector import CollectConfig, collect
 from mjx_tamp.errors import MjxTampError
-
-DEMOS = 3
-
-
-@pytest.fixture(scope="module")
-def reference_run(tmp_path_factory):
-    out = tmp_path_factory.mktemp("collect_ref")
-    record = collect(out, CollectConfig(demos=DEMOS, seed=1, budget_s=20.0), progress=False)
-    return out, record
+from tests.collect.conftest import DEMOS
 
 
 def _arrays(path):
@@ -71,6 +63,17 @@ def test_other_settings_in_the_same_folder_are_refused(reference_run):
     out, _ = reference_run
     with pytest.raises(MjxTampError, match="collected with"):
         collect(out, CollectConfig(demos=DEMOS, seed=2), progress=False)
+    with pytest.raises(MjxTampError, match="collected with"):
+        collect(out, CollectConfig(demos=DEMOS, seed=1, budget_s=20.0, backend="mjx"), progress=False)
+
+
+@pytest.mark.parametrize("change, message", [
+    ({"backend": "gpu"}, "backend must be one of"), ({"workers": 0}, ">= 1"), ({"mjx_batch": 0}, ">= 1"),
+])
+def test_bad_settings_raise_before_any_work(tmp_path, change, message):
+    with pytest.raises(MjxTampError, match=message):
+        collect(tmp_path, CollectConfig(demos=1, **change), progress=False)
+    assert not (tmp_path / "collect_config.json").exists()
 
 
 def test_dataset_check_accepts_the_collection_and_rejects_a_broken_file(reference_run, tmp_path, capsys):

@@ -1,0 +1,34 @@
+"""A problem's outcome depends on its seed alone: not on the interpreter's hash seed, and a worker's
+memory does not grow with the problems it has done."""
+
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[2]
+
+
+def _python(code: str, hash_seed: int = 0) -> str:
+    env = os.environ | {"PYTHONHASHSEED": str(hash_seed)}
+    return subprocess.run([sys.executable, "-c", code], cwd=ROOT, env=env, capture_output=True, text=True,
+                          check=True, timeout=300).stdout.strip()
+
+
+def test_a_problems_push_does_not_depend_on_the_hash_seed():
+    # problem 12 of seed 0 gave three different pushes under three hash seeds when facts were sets
+    code = ("import hashlib; from mjx_tamp.collect.problem import prepare; s = prepare(1, 0, 12, 30.0).start; "
+            "print(hashlib.md5(s.qpos.tobytes() + s.ctrl.tobytes() + s.actions.tobytes()).hexdigest())")
+    assert _python(code, hash_seed=1) == _python(code, hash_seed=2)
+
+
+def test_worker_memory_does_not_grow_with_the_problems_it_solves():
+    code = ("from mjx_tamp.collect.memory import resident_mb; from mjx_tamp.collect.problem import prepare; "
+            "from mjx_tamp.collect.push import part_fields, run_push_mujoco\n"
+            "for k in range(12):\n"
+            "    p = prepare(1, 0, k, 30.0)\n"
+            "    if p.start is not None: part_fields(p.scene, p.start, run_push_mujoco(p.scene, p.start))\n"
+            "    print(resident_mb())")
+    rss_mb = [float(line) for line in _python(code).split()]
+    assert len(rss_mb) == 12
+    assert max(rss_mb[3:]) - rss_mb[2] < 20.0, rss_mb
