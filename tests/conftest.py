@@ -13,6 +13,8 @@ if _FLAG not in os.environ.get("XLA_FLAGS", ""):
 
 import pytest  # noqa: E402  (after the flag: JAX must not start first)
 
+import mjx_tamp  # noqa: E402,F401  (selects MuJoCo's headless GL backend before anything imports mujoco)
+
 
 @pytest.fixture(scope="session")
 def toy_path(tmp_path_factory) -> str:

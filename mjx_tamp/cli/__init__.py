@@ -13,7 +13,7 @@ import sys
 from mjx_tamp.errors import MjxTampError
 
 # Sub-command modules under mjx_tamp.cli, in the order `--help` lists them.
-COMMANDS = ("scene", "plan", "collect", "dataset", "instances", "train", "evaluate", "render")
+COMMANDS = ("quickstart", "scene", "plan", "collect", "dataset", "instances", "train", "evaluate", "experiment", "render")
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -25,6 +25,9 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: list[str] | None = None) -> int:
+    from mjx_tamp.xla import configure_cpu
+
+    configure_cpu()  # before any JAX computation
     args = build_parser().parse_args(argv)
     from learners.errors import LearnerError
 

@@ -14,6 +14,7 @@ def register(subparsers) -> None:
     p.add_argument("--horizon", type=int, default=200, help="longest scripted push kept [control steps]")
     p.add_argument("--source", choices=("tamp", "reference"), default="tamp",
                    help="reference: planner-free push starts (for smoke tests)")
+    p.add_argument("--workers", type=int, default=1, help="processes solving problems (same set for any number)")
     p.add_argument("--out", required=True, help="output .npz file")
     add_json_flag(p)
     p.set_defaults(func=run)
@@ -24,7 +25,8 @@ def run(args) -> int:
     from mjx_tamp.evaluate.tamp_instances import tamp_instances
 
     if args.source == "tamp":
-        instances = tamp_instances(args.n, args.objects, args.seed, args.budget, args.horizon, progress=not args.json)
+        instances = tamp_instances(args.n, args.objects, args.seed, args.budget, args.horizon,
+                                   progress=not args.json, workers=args.workers)
     else:
         instances = reference_instances(args.n, args.seed, args.horizon)
     path = instances.save(args.out)

@@ -41,7 +41,8 @@ def _episodes(envs, instances, act, policy, params, keys, horizon, pool) -> dict
     n = len(envs)
     states = [env.reset(PushInstance(instances.qpos[j], instances.ctrl[j], instances.p_world_goal[j]))
               for j, env in enumerate(envs)]
-    carry = policy.initial_carry((n,))
+    # one episode's carry stacked per instance (a batched initial_carry may put its batch axis elsewhere)
+    carry = jax.tree_util.tree_map(lambda x: jnp.stack([x] * n), policy.initial_carry(()))
     reached = np.zeros(n, bool)
     steps = np.zeros(n, np.int32)
     failed = np.zeros(n, bool)

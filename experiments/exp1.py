@@ -1,0 +1,74 @@
+"""Experiment 1 (dataset size): IL (BC-RNN) and ORL (BCQ) trained on each dataset size, every
+checkpoint of every seed evaluated on the same instances, against the scripted push.
+
+Writes exp1/success.csv (every checkpoint × seed), exp1/summary.csv (median and 90 % bootstrap CI over
+seeds per checkpoint), exp1/success_vs_epoch.png and exp1/results.json.
+"""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+
+from experiments.plots import band_plot
+from experiments.stages import Workspace, per_seed_rates, write_csv
+from experiments.stats import median_ci, median_ci_rows
+
+LEARNERS = (("bc-rnn", "IL"), ("bcq", "ORL"))
+
+
+def size_label(n: int) -> str:
+    return f"{n // 1000}k" if n >= 1000 and n % 1000 == 0 else str(n)
+
+
+def config_name(algo: str, n_demos: int) -> str:
+    return f"{dict(LEARNERS)[algo]}{size_label(n_demos)}"
+
+
+def chosen_epoch(evaluation) -> int:
+    """The checkpoint with the highest median success over seeds (the earliest of ties)."""
+    medians = np.median(per_seed_rates(evaluation), axis=1)
+    return int(evaluation.epochs[int(np.argmax(medians))])
+
+
+def run(ws: Workspace) -> dict:
+    s = ws.scale
+    out = ws.root / "exp1"
+    out.mkdir(exist_ok=True)
+    instances = ws.instances(1)
+    scripted_rate = float(per_seed_rates(ws.scripted(instances)).mean())
+    collected = ws.demo_stats(max(s.demo_sizes))
+    results = {"scale": s.name, "instances": s.instances, "seeds": s.seeds, "configs": {},
+               "scripted_push_success": scripted_rate,
+               "collection_scripted_push_success": collected["scripted_success_rate"],
+               "transitions": {size_label(n): ws.demo_stats(n)["transitions"] for n in s.demo_sizes}}
+    rows, summary, panels = [], [], {label: {} for _, label in LEARNERS}
+    for algo, label in LEARNERS:
+        for n in s.demo_sizes:
+            name = config_name(algo, n)
+            evaluation = ws.evaluation(ws.run(algo, n), instances)
+            rates = per_seed_rates(evaluation)
+            stats = median_ci_rows(rates, s.bootstrap)
+            panels[label][name] = (evaluation.epochs, *stats.T)
+            for c, epoch in enumerate(evaluation.epochs):
+                rows += [(name, algo, n, epoch, seed, rate) for seed, rate in enumerate(rates[c])]
+                summary.append((name, epoch, *stats[c]))
+            best = chosen_epoch(evaluation)
+            results["configs"][name] = {
+                "algo": algo, "demos": n, "epochs": evaluation.epochs, "median": stats[:, 0].tolist(),
+                "ci90": stats[:, 1:].tolist(), "chosen_epoch": best,
+                "at_chosen": median_ci(rates[evaluation.epochs.index(best)], s.bootstrap),
+                "at_epoch_500": (median_ci(rates[evaluation.epochs.index(500)], s.bootstrap)
+                                 if 500 in evaluation.epochs else None),
+                "final": median_ci(rates[-1], s.bootstrap),
+                "physics_failures": int(evaluation.failed.sum()),
+            }
+    write_csv(out / "success.csv", ("config", "algo", "demos", "epoch", "seed", "success_rate"), rows)
+    write_csv(out / "summary.csv", ("config", "epoch", "median", "ci90_low", "ci90_high"), summary)
+    band_plot(out / "success_vs_epoch.png", panels,
+              {"scripted push (instances)": scripted_rate,
+               "scripted push (collection)": collected["scripted_success_rate"]},
+              xlabel="epoch", title=f"Experiment 1: dataset size ({s.name} scale; median, 90% CI over {s.seeds} seeds)")
+    (out / "results.json").write_text(json.dumps(results, indent=2) + "\n")
+    return results

@@ -1,0 +1,68 @@
+"""Experiment 2 (sample efficiency): online TQC + HER against ORL (BCQ) trained offline on each dataset
+size, success vs environment transitions (median and interquartile range over seeds).
+
+TQC's x is its environment interactions (episodes × horizon per seed); an offline policy's x is the
+number of transitions in its dataset, at the checkpoint Experiment 1 chose (best median success).
+Writes exp2/success.csv, exp2/success_vs_transitions.png and exp2/results.json (with the arm's
+contacts with the table and the objects during online training).
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+
+import numpy as np
+
+from experiments.exp1 import chosen_epoch, config_name
+from experiments.plots import band_plot
+from experiments.stages import Workspace, per_seed_rates, write_csv
+from experiments.stats import quartiles
+
+
+def run(ws: Workspace) -> dict:
+    s = ws.scale
+    out = ws.root / "exp2"
+    out.mkdir(exist_ok=True)
+    instances = ws.instances(1)
+    tqc_dir = ws.tqc_run()
+    horizon = json.loads((tqc_dir / "config.json").read_text())["horizon"]
+    tqc = ws.evaluation(tqc_dir, instances)
+    tqc_rates = per_seed_rates(tqc)
+    x_tqc = [episodes * horizon for episodes in tqc.epochs]
+    rows = [("tqc", x, seed, rate) for c, x in enumerate(x_tqc) for seed, rate in enumerate(tqc_rates[c])]
+    tqc_q = quartiles(tqc_rates)
+    lines = {"TQC + HER (online)": (x_tqc, *tqc_q.T)}
+    offline = {}
+    for n in s.demo_sizes:
+        name = config_name("bcq", n)
+        evaluation = ws.evaluation(ws.run("bcq", n), instances)
+        epoch = chosen_epoch(evaluation)
+        rates = per_seed_rates(evaluation)[evaluation.epochs.index(epoch)]
+        transitions = ws.demo_stats(n)["transitions"]
+        q = quartiles(rates[None])[0]
+        offline[name] = {"transitions": transitions, "epoch": epoch, "median": q[0], "iqr": q[1:].tolist()}
+        lines[f"{name} (offline, epoch {epoch})"] = ([transitions], [q[0]], [q[1]], [q[2]])
+        rows += [(name, transitions, seed, rate) for seed, rate in enumerate(rates)]
+    scripted = float(per_seed_rates(ws.scripted(instances)).mean())
+    write_csv(out / "success.csv", ("policy", "transitions", "seed", "success_rate"), rows)
+    band_plot(out / "success_vs_transitions.png", {"push success vs environment transitions": lines},
+              {"scripted push": scripted}, xlabel="environment transitions (per seed)",
+              title=f"Experiment 2 ({s.name} scale; median and IQR over seeds)", log_x=True)
+    results = {
+        "scale": s.name, "scripted_push_success": scripted, "offline": offline,
+        "tqc": {"seeds": s.tqc_seeds, "interactions": x_tqc, "median": tqc_q[:, 0].tolist(),
+                "iqr": tqc_q[:, 1:].tolist(), "final_median": float(tqc_q[-1, 0]),
+                "best_median": float(tqc_q[:, 0].max()), "contacts": _contact_totals(tqc_dir / "metrics.csv")},
+    }
+    (out / "results.json").write_text(json.dumps(results, indent=2) + "\n")
+    return results
+
+
+def _contact_totals(path) -> dict[str, list[float]]:
+    """Per-seed totals over the run of the arm's contact counts (control steps and episodes)."""
+    with open(path, newline="") as f:
+        rows = list(csv.DictReader(f))
+    kinds = [k for k in rows[0] if k.endswith(("_steps", "_episodes")) and "arm_" in k]
+    seeds = sorted({int(r["seed"]) for r in rows})
+    return {k: [float(np.sum([float(r[k]) for r in rows if int(r["seed"]) == s])) for s in seeds] for k in kinds}

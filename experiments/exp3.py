@@ -1,0 +1,76 @@
+"""Experiment 3 (long horizon): 1, 2 and 3 blocks, one not graspable; the scripted push against the
+IL and ORL policies trained on `exp3_demos` demos (the paper's IL1k and ORL1k), at the checkpoint
+Experiment 1 chose.
+
+Push-skill success (the paper's Table I): every seed on the k-block evaluation instances (MJX),
+median ± 90 % bootstrap CI over seeds; the scripted push is one deterministic policy, so its interval
+resamples instances. Whole-task success: TAMP plans executed end to end with each push skill
+(experiments/whole_task.py). Writes exp3/table.csv, exp3/table.md and exp3/results.json.
+"""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+
+from experiments.exp1 import chosen_epoch, config_name
+from experiments.scales import collect_workers
+from experiments.stages import Workspace, per_seed_rates, write_csv
+from experiments.stats import median_ci
+from experiments.whole_task import run_problems
+
+LEARNED = ("bc-rnn", "bcq")
+
+
+def run(ws: Workspace) -> dict:
+    s = ws.scale
+    out = ws.root / "exp3"
+    out.mkdir(exist_ok=True)
+    runs = {}
+    for algo in LEARNED:
+        run_dir = ws.run(algo, s.exp3_demos)
+        runs[config_name(algo, s.exp3_demos)] = (run_dir, chosen_epoch(ws.evaluation(run_dir, ws.instances(1))))
+    skills = {"scripted": {"push": "scripted"}}
+    for name, (run_dir, epoch) in runs.items():
+        skills |= {f"{name}/seed{i}": {"push": str(run_dir), "epoch": epoch, "seed_index": i}
+                   for i in range(min(s.whole_task_seeds, s.seeds))}
+    results = {"scale": s.name, "chosen_epochs": {n: e for n, (_, e) in runs.items()}, "objects": {}}
+    rows = []
+    for k in s.objects:
+        instances = ws.instances(k)
+        scripted = ws.scripted(instances).success[0, 0].astype(float)
+        push = {"scripted": median_ci(scripted, s.bootstrap) if len(scripted) > 1 else (float(scripted.mean()),) * 3}
+        for name, (run_dir, epoch) in runs.items():
+            push[name] = median_ci(per_seed_rates(ws.evaluation(run_dir, instances, [epoch]))[0], s.bootstrap)
+        records = run_problems(out / f"whole_task_{k}obj.jsonl", k, s.whole_task_problems, s.instance_seed,
+                               s.budget_s, skills, collect_workers())
+        task = _whole_task_rates(records, ["scripted", *runs])
+        results["objects"][str(k)] = {"push_success": push, "whole_task": task,
+                                      "tamp_solved": float(np.mean([r["solved"] for r in records]))}
+        rows += [(k, name, *push[name], task[name]["task_success"], task[name]["push_success"]) for name in push]
+    header = ("objects", "policy", "push_median", "push_ci90_low", "push_ci90_high", "task_success", "task_push_success")
+    write_csv(out / "table.csv", header, rows)
+    (out / "table.md").write_text(table_markdown(rows))
+    (out / "results.json").write_text(json.dumps(results, indent=2) + "\n")
+    return results
+
+
+def _whole_task_rates(records: list[dict], policies: list[str]) -> dict[str, dict]:
+    """Per policy, over solved problems (and, for learned policies, over their seeds)."""
+    out = {}
+    for policy in policies:
+        runs = [r["skills"][name] for r in records if r["solved"]
+                for name in r["skills"] if name == policy or name.startswith(policy + "/")]
+        out[policy] = {key: float(np.mean([x[key] for x in runs])) if runs else float("nan")
+                       for key in ("task_success", "push_success")}
+        out[policy]["executions"] = len(runs)
+    return out
+
+
+def table_markdown(rows) -> str:
+    lines = ["| objects | policy | push success (median [90% CI]) | whole-task success | push success in whole task |",
+             "|---|---|---|---|---|"]
+    lines += [f"| {k} | {name} | {100 * m:.1f} [{100 * lo:.1f}, {100 * hi:.1f}] | {100 * t:.1f} | {100 * p:.1f} |"
+              for k, name, m, lo, hi, t, p in rows]
+    return "\n".join(lines) + "\n"

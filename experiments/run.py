@@ -1,0 +1,50 @@
+"""Run experiments by name in one folder of one scale, then write REPORT.md.
+
+    python -m experiments.run exp1 exp2 exp3 --scale paper --out results/paper
+(the same as `mjx-tamp experiment ...`).
+"""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+from experiments import exp1, exp2, exp3
+from experiments.report import write_report
+from experiments.scales import SCALES, with_overrides
+from experiments.stages import Workspace
+
+EXPERIMENTS = {"exp1": exp1.run, "exp2": exp2.run, "exp3": exp3.run}
+
+
+def run_experiments(names: list[str], scale: str, out: str | Path, progress: bool = True,
+                    overrides: dict[str, str] | None = None) -> dict:
+    """Results of each experiment in `names` ("all" = every one) and the report's path; `overrides`
+    replace fields of the scale (experiments.scales.with_overrides)."""
+    names = list(EXPERIMENTS) if "all" in names else names
+    ws = Workspace(out, with_overrides(SCALES[scale], overrides or {}), progress)
+    results = {name: EXPERIMENTS[name](ws) for name in names}
+    return {"results": results, "report": str(write_report(ws.root)), "out": str(ws.root)}
+
+
+def main(argv=None) -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("experiments", nargs="+", choices=[*EXPERIMENTS, "all"])
+    parser.add_argument("--scale", choices=sorted(SCALES), default="smoke")
+    parser.add_argument("--out", required=True)
+    parser.add_argument("--set", action="append", default=[], metavar="FIELD=JSON", help="override a scale field")
+    args = parser.parse_args(argv)
+    print(run_experiments(args.experiments, args.scale, args.out, overrides=parse_sets(args.set))["report"])
+
+
+def parse_sets(items: list[str]) -> dict[str, str]:
+    from mjx_tamp.errors import MjxTampError
+
+    bad = [item for item in items if "=" not in item]
+    if bad:
+        raise MjxTampError(f"--set takes FIELD=JSON, got {bad}")
+    return dict(item.split("=", 1) for item in items)
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,185 @@
+"""The stages every experiment is built from, each resumable: a stage whose output exists is not redone.
+
+Layout of an experiment folder (one scale per folder):
+
+    scale.json                      the resolved scale
+    collect/                        one demonstration collection (parts/ of every problem; resumable)
+    data/demos_<N>.hdf5             its first N demos (robomimic layout), with demos_<N>.json statistics
+    instances/eval_<k>obj.npz       evaluation push starts from k-object TAMP problems
+    instances/train_1obj.npz        TQC's training starts (other problems than evaluation's)
+    runs/<algo>_<N>/                training runs (config.json, losses.csv, checkpoints/)
+    runs/tqc/                       the online baseline
+    eval/<run>__<instances>.npz     success of every checkpoint × seed × instance (+ CSV/JSON beside)
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+import os
+import shutil
+from pathlib import Path
+
+import numpy as np
+
+from experiments.scales import Scale, collect_workers
+from mjx_tamp.errors import MjxTampError
+
+EVAL_FIELDS = ("success", "final_success", "final_distance_m", "steps", "failed")
+
+
+class Workspace:
+    """An experiment folder for one scale; every method returns its stage's output, making it if missing."""
+
+    def __init__(self, root: str | Path, scale: Scale, progress: bool = True):
+        self.root = Path(root)
+        self.scale = scale
+        self.progress = progress
+        self.root.mkdir(parents=True, exist_ok=True)
+        self._claim()
+        _use_compilation_cache(self.root / ".jax_cache")
+
+    def _claim(self) -> None:
+        path = self.root / "scale.json"
+        mine = self.scale.to_json()
+        if path.exists():
+            theirs = json.loads(path.read_text())
+            if theirs != json.loads(json.dumps(mine)):
+                raise MjxTampError(f"{self.root} holds experiments of scale {theirs.get('name')!r} with other "
+                                   f"settings; use another --out for scale {self.scale.name!r}")
+        else:
+            path.write_text(json.dumps(mine, indent=2) + "\n")
+
+    # -- data ---------------------------------------------------------------------------------
+    def demos(self, n: int) -> Path:
+        """The first `n` demos of the collection (collecting more problems when needed)."""
+        from mjx_tamp.collect.collector import DATASET, CollectConfig, collect
+
+        path = self.root / "data" / f"demos_{n}.hdf5"
+        if path.exists():
+            return path
+        s = self.scale
+        config = CollectConfig(demos=n, n_objects=1, seed=s.collect_seed, budget_s=s.budget_s,
+                               workers=min(collect_workers(), n))
+        stats = collect(self.root / "collect", config, progress=self.progress)
+        path.parent.mkdir(exist_ok=True)
+        _copy_atomic(self.root / "collect" / DATASET, path)
+        path.with_suffix(".json").write_text(json.dumps(stats, indent=2) + "\n")
+        return path
+
+    def demo_stats(self, n: int) -> dict:
+        self.demos(n)
+        return json.loads((self.root / "data" / f"demos_{n}.json").read_text())
+
+    def instances(self, n_objects: int, purpose: str = "eval") -> Path:
+        """Push starts from `n_objects`-block TAMP problems; TQC trains on other problems ('train')."""
+        from mjx_tamp.evaluate.tamp_instances import tamp_instances
+
+        path = self.root / "instances" / f"{purpose}_{n_objects}obj.npz"
+        if path.exists():
+            return path
+        s = self.scale
+        seed = {"eval": s.instance_seed, "train": s.instance_seed + 1}[purpose]
+        instances = tamp_instances(s.instances, n_objects, seed=seed, budget_s=s.budget_s, progress=self.progress,
+                                   workers=min(collect_workers(), s.instances))
+        path.parent.mkdir(exist_ok=True)
+        return instances.save(path)
+
+    # -- training -----------------------------------------------------------------------------
+    def run(self, algo: str, n_demos: int) -> Path:
+        """`algo` ("bc-rnn" or "bcq") trained on the first `n_demos` demos (resumes an unfinished run)."""
+        from learners import default_config, fit, with_overrides
+
+        s = self.scale
+        out = self.root / "runs" / f"{algo}_{n_demos}"
+        config = default_config(algo, str(self.demos(n_demos).resolve()), seeds=s.seeds, epochs=s.epochs,
+                                checkpoint_every=s.checkpoint_every, steps_per_epoch=s.steps_per_epoch)
+        fit(with_overrides(config, s.learner_overrides.get(algo, {})), out, progress=self.progress)
+        return out
+
+    def tqc_run(self) -> Path:
+        """Online TQC + HER from TAMP training starts (resumes an unfinished run)."""
+        from mjx_tamp.online.config import OnlineConfig, with_overrides
+        from mjx_tamp.online.train import train_online
+
+        s = self.scale
+        out = self.root / "runs" / "tqc"
+        fields = {"seeds": str(s.tqc_seeds), "episodes": str(s.tqc_episodes),
+                  "checkpoint_every": str(s.tqc_checkpoint_every)}
+        config = with_overrides(OnlineConfig(instances=str(self.instances(1, "train").resolve())),
+                                {**s.tqc_overrides, **fields})
+        train_online(config, out, progress=self.progress)
+        return out
+
+    # -- evaluation ---------------------------------------------------------------------------
+    def evaluation(self, run_dir: Path, instances_path: Path, epochs: list[int] | None = None):
+        """Every checkpoint (or `epochs`) × seed of `run_dir` on the instances (MJX)."""
+        from mjx_tamp.evaluate.instances import load_instances
+        from mjx_tamp.evaluate.run import checkpoint_epochs, evaluate_run
+
+        wanted = checkpoint_epochs(run_dir) if epochs is None else list(epochs)
+        name = f"{run_dir.name}__{instances_path.stem}"
+        cached = self._cached(name, wanted)
+        if cached is not None:
+            return cached
+        return self._store(name, evaluate_run(run_dir, load_instances(instances_path), epochs=wanted))
+
+    def scripted(self, instances_path: Path):
+        """The scripted push (open loop) on the instances."""
+        from mjx_tamp.evaluate.instances import load_instances
+        from mjx_tamp.evaluate.run import evaluate_scripted
+
+        name = f"scripted__{instances_path.stem}"
+        cached = self._cached(name, [0])
+        if cached is not None:
+            return cached
+        return self._store(name, evaluate_scripted(load_instances(instances_path)))
+
+    def _cached(self, name: str, epochs: list[int]):
+        from mjx_tamp.evaluate.results import Evaluation
+
+        path = self.root / "eval" / f"{name}.npz"
+        if not path.exists():
+            return None
+        with np.load(path) as f:
+            have = [int(e) for e in f["epochs"]]
+            if not set(epochs) <= set(have):
+                return None
+            idx = [have.index(e) for e in epochs]
+            return Evaluation(str(f["policy"]), list(epochs), **{k: f[k][idx] for k in EVAL_FIELDS})
+
+    def _store(self, name: str, evaluation):
+        out = self.root / "eval"
+        evaluation.write(out / name)
+        tmp = out / f"{name}.tmp.npz"
+        np.savez(tmp, policy=evaluation.policy, epochs=np.asarray(evaluation.epochs),
+                 **{k: getattr(evaluation, k) for k in EVAL_FIELDS})
+        os.replace(tmp, out / f"{name}.npz")
+        return evaluation
+
+
+def per_seed_rates(evaluation) -> np.ndarray:
+    """Push success rate of every checkpoint × seed: [C, S]."""
+    return np.asarray(evaluation.success, dtype=float).mean(axis=2)
+
+
+def write_csv(path: Path, header: tuple[str, ...], rows) -> None:
+    with open(path, "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(header)
+        w.writerows(rows)
+
+
+def _copy_atomic(src: Path, dst: Path) -> None:
+    tmp = dst.with_name(dst.name + ".tmp")
+    shutil.copyfile(src, tmp)
+    os.replace(tmp, dst)
+
+
+def _use_compilation_cache(path: Path) -> None:
+    """Persistent XLA cache: equal programs (e.g. one learner's evaluator across dataset sizes, or a
+    resumed experiment) compile once."""
+    import jax
+
+    jax.config.update("jax_compilation_cache_dir", str(path))
+    jax.config.update("jax_persistent_cache_min_compile_time_secs", 1.0)

@@ -1,0 +1,79 @@
+"""The experiments end to end at the smoke scale (CPU, minutes), the README's quickstart, resumption."""
+
+from __future__ import annotations
+
+import csv
+import json
+
+import pytest
+
+from mjx_tamp.cli import main
+
+pytestmark = pytest.mark.slow
+
+
+def _rows(path):
+    with open(path, newline="") as f:
+        return list(csv.DictReader(f))
+
+
+@pytest.fixture(scope="module")
+def smoke(tmp_path_factory):
+    from experiments.scales import SMOKE
+
+    out = tmp_path_factory.mktemp("smoke")
+    assert main(["experiment", "all", "--scale", "smoke", "--out", str(out), "--no-progress"]) == 0
+    return out, SMOKE
+
+
+def test_experiment_1_has_every_checkpoint_of_every_seed(smoke):
+    out, s = smoke
+    rows = _rows(out / "exp1" / "success.csv")
+    checkpoints = s.epochs // s.checkpoint_every
+    assert len(rows) == 2 * len(s.demo_sizes) * checkpoints * s.seeds
+    assert all(0.0 <= float(r["success_rate"]) <= 1.0 for r in rows)
+    results = json.loads((out / "exp1" / "results.json").read_text())
+    assert set(results["configs"]) == {f"{a}{n}" for a in ("IL", "ORL") for n in s.demo_sizes}
+    assert all(results["transitions"][str(n)] > n for n in s.demo_sizes)  # several steps per demo
+    assert (out / "exp1" / "success_vs_epoch.png").stat().st_size > 10_000
+
+
+def test_experiment_2_compares_tqc_checkpoints_with_offline_policies(smoke):
+    out, s = smoke
+    results = json.loads((out / "exp2" / "results.json").read_text())
+    tqc = results["tqc"]
+    assert len(tqc["interactions"]) == s.tqc_episodes // s.tqc_checkpoint_every
+    assert set(tqc["contacts"]) >= {"arm_table_episodes", "arm_pushed_episodes"}
+    assert all(len(v) == s.tqc_seeds for v in tqc["contacts"].values())
+    assert len(results["offline"]) == len(s.demo_sizes)
+
+
+def test_experiment_3_table_covers_every_object_count_and_skill(smoke):
+    out, s = smoke
+    rows = _rows(out / "exp3" / "table.csv")
+    assert {(int(r["objects"]), r["policy"]) for r in rows} == {
+        (k, p) for k in s.objects for p in ("scripted", f"IL{s.exp3_demos}", f"ORL{s.exp3_demos}")}
+    for k in s.objects:
+        lines = (out / "exp3" / f"whole_task_{k}obj.jsonl").read_text().splitlines()
+        assert sorted(json.loads(line)["problem"] for line in lines) == list(range(s.whole_task_problems))
+    report = (out / "REPORT.md").read_text()
+    assert "Experiment 1" in report and "Table I" in report and "not the paper's scale" in report
+
+
+def test_a_finished_experiment_is_not_redone(smoke):
+    out, _ = smoke
+    stamps = {p: p.stat().st_mtime_ns for p in (out / "eval").glob("*.npz")}
+    stamps |= {p: p.stat().st_mtime_ns for p in (out / "data").glob("*.hdf5")}
+    assert main(["experiment", "exp1", "exp3", "--scale", "smoke", "--out", str(out), "--no-progress"]) == 0
+    assert {p: p.stat().st_mtime_ns for p in stamps} == stamps
+
+
+def test_a_folder_keeps_its_scale(smoke, capsys):
+    out, _ = smoke
+    assert main(["experiment", "exp1", "--scale", "smoke", "--set", "seeds=3", "--out", str(out)]) == 2
+    assert "other settings" in capsys.readouterr().err
+
+
+def test_unknown_scale_fields_are_refused(tmp_path, capsys):
+    assert main(["experiment", "exp1", "--set", "epoch=3", "--out", str(tmp_path)]) == 2
+    assert "no scale field 'epoch'" in capsys.readouterr().err
