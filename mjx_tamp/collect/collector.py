@@ -63,7 +63,7 @@ def collect(out_dir: str | Path, config: CollectConfig, progress: bool = True) -
 def _work(out: Path, config: CollectConfig, k: int):
     """In a worker: problem k up to its final push. Writes the part unless the push is left to MJX;
     returns (k, status, None) or (k, fields so far, PushStart)."""
-    from mjx_tamp.collect.memory import resident_mb
+    from mjx_tamp.collect.memory import worker_memory
     from mjx_tamp.collect.problem import prepare
     from mjx_tamp.collect.push import part_fields, run_push_mujoco
 
@@ -71,9 +71,9 @@ def _work(out: Path, config: CollectConfig, k: int):
     fields = prepared.fields
     if prepared.start is not None:
         if config.backend == "mjx":
-            return k, fields | {"worker_rss_mb": resident_mb()}, prepared.start
+            return k, fields | worker_memory(), prepared.start
         fields |= part_fields(prepared.scene, prepared.start, run_push_mujoco(prepared.scene, prepared.start))
-    write_part(out, k, fields | {"worker_rss_mb": resident_mb()})
+    write_part(out, k, fields | worker_memory())
     return k, fields["status"], None
 
 
@@ -186,6 +186,7 @@ def _merge(out: Path, config: CollectConfig, elapsed_s: float) -> dict:
     import numpy as np
 
     from learners.writer import write_episodes
+    from mjx_tamp.collect.memory import peak_resident_mb
 
     episodes, attrs, scripted, statuses = [], [], [], []
     for k, path in sorted(finished_parts(out).items()):
@@ -209,7 +210,8 @@ def _merge(out: Path, config: CollectConfig, elapsed_s: float) -> dict:
             "demos_per_s": len(episodes) / max(elapsed_s, 1e-9), "backend": config.backend,
             "problems": len(statuses), "solve_rate": sum(s != "unsolved" for s in statuses) / len(statuses),
             "scripted_success_rate": float(np.mean(scripted)) if scripted else 0.0,
-            "discarded": statuses.count("discarded"), "diverged": statuses.count("diverged")}
+            "discarded": statuses.count("discarded"), "diverged": statuses.count("diverged"),
+            "collector_peak_rss_mb": peak_resident_mb(), "collector_cpu_s": time.process_time()}
 
 
 def _validate(config: CollectConfig) -> None:

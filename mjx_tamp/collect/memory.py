@@ -18,3 +18,8 @@ def resident_mb() -> float:
 def peak_resident_mb() -> float:
     """This process's peak resident set size so far [MB] (Linux reports ru_maxrss in KiB)."""
     return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+
+
+def worker_memory() -> dict:
+    """What a worker reports with each problem: its process id, resident and peak memory [MB]."""
+    return {"worker_pid": os.getpid(), "worker_rss_mb": resident_mb(), "worker_peak_rss_mb": peak_resident_mb()}
