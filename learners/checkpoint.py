@@ -2,6 +2,8 @@
 
 Layout: <run>/checkpoints/<epoch>/{state, meta}; meta holds the resolved config, the epoch, the
 normalisation statistics and the data dimensions, so a checkpoint alone rebuilds its learner.
+Arrays are restored where `like` places them (by default on the first device), never on the devices
+that saved them, so a checkpoint written on several devices loads on one and vice versa.
 """
 
 from __future__ import annotations
@@ -43,9 +45,10 @@ class Checkpoints:
         self.manager.wait_until_finished()
 
     def restore(self, epoch: int, like: Runner) -> tuple[Runner, dict[str, Any]]:
-        """The runners saved at `epoch`, with the structure, shapes and dtypes of `like`."""
+        """The runners saved at `epoch`, with the structure, shapes, dtypes and placement of `like`
+        (arrays or jax.ShapeDtypeStruct; leaves without a sharding go to the first device)."""
         out = self.manager.restore(epoch, args=ocp.args.Composite(
-            state=ocp.args.StandardRestore(like), meta=ocp.args.JsonRestore()))
+            state=ocp.args.StandardRestore(_placed(like)), meta=ocp.args.JsonRestore()))
         return out.state, out.meta
 
     def read_meta(self, epoch: int) -> dict[str, Any]:
@@ -54,6 +57,12 @@ class Checkpoints:
     def close(self) -> None:
         self.manager.wait_until_finished()
         self.manager.close()
+
+
+def _placed(like):
+    first = jax.sharding.SingleDeviceSharding(jax.devices()[0])
+    return jax.tree.map(lambda x: jax.ShapeDtypeStruct(
+        x.shape, x.dtype, sharding=first if x.sharding is None else x.sharding), like)
 
 
 def checkpoint_meta(config, epoch: int, spec: Spec, action_dim: int) -> dict[str, Any]:

@@ -17,6 +17,7 @@ from learners import registry
 from learners.config import TrainConfig
 from learners.dataset import Data, Dataset
 from learners.learner import Learner, Spec
+from learners.sharding import DataParallel, data_parallel
 
 
 @struct.dataclass
@@ -96,26 +97,32 @@ class Programs:
     """Compiled pieces of the host training loop.
 
     - init(key, spec) -> Runner                     one seed (compiled once for any number of seeds)
-    - epoch(runners, data) -> (runners, metrics)    all seeds, vmapped; donates `runners`
+    - epoch(runners, data) -> (runners, metrics)    all seeds, vmapped and split over the devices of
+      `parallel`; donates `runners`. Pass `parallel.shard(init_runners(...))` and
+      `parallel.replicate(data)` to keep both in place between epochs (padding seeds repeat the last).
     """
 
     learner: Learner
     init: Callable[..., Runner]
     epoch: Callable[..., Any]
+    parallel: DataParallel
 
     def init_runners(self, keys: jnp.ndarray, spec: Spec) -> Runner:
         """Runners of all seeds stacked on a leading axis."""
         return jax.tree.map(lambda *xs: jnp.stack(xs), *[self.init(k, spec) for k in keys])
 
 
-def programs(config: TrainConfig, action_dim: int) -> Programs:
-    """Jitted programs for `config`, shared by every run of an equal configuration in this process."""
+def programs(config: TrainConfig, action_dim: int, parallel: DataParallel | None = None) -> Programs:
+    """Jitted programs for `config` on the devices of `parallel` (default: the first device), shared by
+    every run of an equal configuration in this process."""
     factory = registry.ALGORITHMS[config.algo.name][1]
-    return _programs(factory, config.algo, config.steps_per_epoch, config.valid_batches, action_dim)
+    return _programs(factory, config.algo, config.steps_per_epoch, config.valid_batches, action_dim,
+                     parallel or data_parallel(1))
 
 
 @functools.lru_cache(maxsize=16)
-def _programs(factory, algo, steps_per_epoch: int, valid_batches: int, action_dim: int) -> Programs:
+def _programs(factory, algo, steps_per_epoch: int, valid_batches: int, action_dim: int,
+              parallel: DataParallel) -> Programs:
     learner = factory(algo, action_dim)
-    epoch = jax.vmap(make_epoch(learner, steps_per_epoch, valid_batches), in_axes=(0, None))
-    return Programs(learner, jax.jit(make_init(learner)), jax.jit(epoch, donate_argnums=0))
+    epoch = parallel.map(make_epoch(learner, steps_per_epoch, valid_batches), in_axes=(0, None))
+    return Programs(learner, jax.jit(make_init(learner)), jax.jit(epoch, donate_argnums=0), parallel)

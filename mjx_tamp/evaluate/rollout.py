@@ -7,7 +7,8 @@ the scan; only per-episode reductions are kept (no trajectories):
 - `steps`: the first such step (horizon when never),
 - `final_distance_m`: object-to-goal distance after the last step, and `final_success` (< 5 cm),
 - `failed`: the physics went non-finite (counted, never a crash; the env freezes, see mjx_env.py).
-Policies are evaluated in chunks of `chunk` (padded, one compilation for all chunks).
+Policies are evaluated in chunks of `chunk` (padded, one compilation for all chunks), each chunk split
+over the devices of a `learners.sharding.DataParallel`.
 """
 
 from __future__ import annotations
@@ -18,6 +19,7 @@ import jax
 import jax.numpy as jnp
 import numpy as np
 
+from learners.sharding import DataParallel, data_parallel
 from mjx_tamp.env import task
 from mjx_tamp.env.mjx_env import MjxPushEnv
 from mjx_tamp.evaluate.instances import EvalInstances
@@ -61,44 +63,57 @@ def make_episode(env: MjxPushEnv, policy: Policy, horizon: int = HORIZON):
     return episode
 
 
-def make_evaluator(env: MjxPushEnv, policy: Policy, horizon: int = HORIZON):
-    """evaluate(params [P, ...], instances [N], key) -> dict of [P, N] arrays, one jitted program.
+def make_evaluator(env: MjxPushEnv, policy: Policy, horizon: int = HORIZON, parallel: DataParallel | None = None):
+    """evaluate(params [P, ...], instances [N], keys [P, N]) -> dict of [P, N] arrays, one jitted program
+    with the policies split over the devices of `parallel` (default: the first device).
 
-    For the scripted policy, params carry the instance axis instead: [N, ...] and P = 1.
+    For the scripted policy, params carry the instance axis instead: [N, ...] and P = 1; the instances
+    are split. Pass P (or N) a multiple of the device count as host or uncommitted arrays, and each
+    device receives only its part.
     """
+    parallel = parallel or data_parallel(1)
     episode = make_episode(env, policy, horizon)
     if policy.per_instance_params:
-        over_instances = jax.vmap(episode, in_axes=(0, 0, 0))
-    else:
-        over_instances = jax.vmap(episode, in_axes=(None, 0, 0))
+        over_instances = parallel.map(episode, in_axes=(0, 0, 0))
 
-    @jax.jit
-    def evaluate(params, instances, keys):
-        if policy.per_instance_params:
+        @jax.jit
+        def evaluate(params, instances, keys):
             return jax.tree_util.tree_map(lambda x: x[None], over_instances(params, instances, keys[0]))
-        return jax.vmap(over_instances, in_axes=(0, None, 0))(params, instances, keys)
 
-    return evaluate
+        return evaluate
+    return jax.jit(parallel.map(jax.vmap(episode, in_axes=(None, 0, 0)), in_axes=(0, None, 0)))
 
 
 def evaluate_policies(evaluate, policy: Policy, params, instances: EvalInstances, key, chunk: int = 20) -> EpisodeResults:
     """Evaluate P stacked policies (leading axis of every params leaf) on all instances with the
-    program `evaluate` from `make_evaluator` (reuse it: every call with the same chunk shares one compile)."""
+    program `evaluate` from `make_evaluator`; episode (i, j) uses key split(key, (P, N))[i, j] (as the
+    MuJoCo backend does). See `evaluate_episodes` for `chunk`."""
+    keys = jax.random.split(key, (policy_count(policy, params), len(instances)))
+    return evaluate_episodes(evaluate, policy, params, instances, keys, chunk)
+
+
+def evaluate_episodes(evaluate, policy: Policy, params, instances: EvalInstances, keys, chunk: int = 20) -> EpisodeResults:
+    """`evaluate_policies` with every episode's key given: keys [P, N] ([1, N] for the scripted push).
+
+    Policies go to `evaluate` `chunk` at a time, the last chunk padded by repetition (reuse `evaluate`:
+    every call with the same chunk shares one compile); make `chunk` a multiple of its device count."""
     batch = jax.tree_util.tree_map(jnp.asarray, instances.push_instances())
-    n = len(instances)
+    params = jax.device_get(params)  # host arrays: the program splits them over its devices
     if policy.per_instance_params:
-        keys = jax.random.split(key, (1, n))
-        out = evaluate(params, batch, keys)
-        return _results([out])
-    p = jax.tree_util.tree_leaves(params)[0].shape[0]
-    keys = jax.random.split(key, (p, n))
+        return _results([evaluate(params, batch, keys)])
+    p = len(keys)
     outs = []
     for start in range(0, p, chunk):
-        idx = np.minimum(np.arange(start, start + chunk), p - 1)  # pad the last chunk by repetition
+        idx = np.minimum(np.arange(start, start + chunk), p - 1)
         part = jax.tree_util.tree_map(lambda x: x[idx], params)
         out = evaluate(part, batch, keys[idx])
         outs.append(jax.tree_util.tree_map(lambda x: x[: min(chunk, p - start)], out))
     return _results(outs)
+
+
+def policy_count(policy: Policy, params) -> int:
+    """P: the policies in stacked `params` (1 for the scripted push, whose params are per instance)."""
+    return 1 if policy.per_instance_params else jax.tree_util.tree_leaves(params)[0].shape[0]
 
 
 def scripted_params(instances: EvalInstances) -> dict:

@@ -3,19 +3,25 @@
 from __future__ import annotations
 
 import dataclasses
+import logging
 from pathlib import Path
 
 import jax
+import jax.numpy as jnp
 import numpy as np
 
+from learners.sharding import DataParallel, data_parallel
 from mjx_tamp.evaluate.instances import EvalInstances
 from mjx_tamp.evaluate.policies import Policy, learned_policy, scripted_policy
 from mjx_tamp.evaluate.results import Evaluation
-from mjx_tamp.evaluate.rollout import HORIZON, EpisodeResults, evaluate_policies, make_evaluator, scripted_params
+from mjx_tamp.evaluate.rollout import (HORIZON, EpisodeResults, evaluate_episodes, make_evaluator, policy_count,
+                                      scripted_params)
 from mjx_tamp.errors import MjxTampError
 
+log = logging.getLogger(__name__)
+
 BACKENDS = ("mjx", "mujoco")
-TARGET_ENVS = 32_768  # parallel episodes per MJX program call: where one GPU saturates (BENCHMARKS.md)
+TARGET_ENVS = 32_768  # parallel episodes per device and MJX program call: where one GPU saturates (BENCHMARKS.md)
 
 
 def checkpoint_epochs(run_dir: str | Path) -> list[int]:
@@ -32,10 +38,13 @@ def checkpoint_epochs(run_dir: str | Path) -> list[int]:
 
 
 def evaluate_run(run_dir: str | Path, instances: EvalInstances, backend: str = "mjx", epochs: list[int] | None = None,
-                 horizon: int = HORIZON, seed: int = 0) -> Evaluation:
+                 horizon: int = HORIZON, seed: int = 0, devices: int | list | None = None) -> Evaluation:
     """All seeds of the run at each of `epochs` (default: every checkpoint) on all instances.
 
-    For TQC runs the checkpoint numbers are training episodes rather than epochs."""
+    MJX programs split the policies over `devices` (learners.sharding.data_parallel: default all of
+    them). The episodes of checkpoint e use the keys split(fold_in(PRNGKey(seed), e), (seeds, N)) on
+    either backend, so results depend neither on the device count nor on which checkpoints share a
+    program call. For TQC runs the checkpoint numbers are training episodes rather than epochs."""
     from learners.checkpoint import load_checkpoint
     from learners.tqc_checkpoint import is_tqc_run, load_tqc_checkpoint
 
@@ -47,35 +56,58 @@ def evaluate_run(run_dir: str | Path, instances: EvalInstances, backend: str = "
     first = load(run_dir, epochs[0])
     policy = learned_policy(first.learner)
     seeds = first.config.seeds
-    group = max(1, min(len(epochs), TARGET_ENVS // (seeds * len(instances))))  # checkpoints per program call
-    run = _runner(backend, instances, policy, horizon)
+    parallel = data_parallel(devices)
+    log.info("evaluating on %s", parallel.describe())
+    group = checkpoints_per_call(len(epochs), seeds * len(instances), parallel.size)
+    run = _runner(backend, instances, policy, horizon, parallel)
     parts = []
     for start in range(0, len(epochs), group):
-        params = [load(run_dir, e).policy_params() for e in epochs[start:start + group]]
-        stacked = jax.tree_util.tree_map(lambda *x: np.concatenate(x), *params)  # [checkpoints * seeds, ...]
-        key = jax.random.fold_in(jax.random.PRNGKey(seed), start)
-        parts.append(run(stacked, key, group * seeds))
-    episodes = EpisodeResults(**{f.name: np.concatenate([getattr(p, f.name) for p in parts])
-                                 for f in dataclasses.fields(EpisodeResults)})
-    return Evaluation.from_episodes(policy.name, epochs, seeds, episodes)
+        part = epochs[start:start + group]
+        keys = [jax.random.fold_in(jax.random.PRNGKey(seed), e) for e in part]
+        parts.append(run([load(run_dir, e).policy_params() for e in part], keys, parallel.padded(group * seeds)))
+    return Evaluation.from_episodes(policy.name, epochs, seeds, _concat(parts))
 
 
-def evaluate_scripted(instances: EvalInstances, backend: str = "mjx", horizon: int = HORIZON, seed: int = 0) -> Evaluation:
+def evaluate_scripted(instances: EvalInstances, backend: str = "mjx", horizon: int = HORIZON, seed: int = 0,
+                      devices: int | list | None = None) -> Evaluation:
+    """The scripted push on every instance; MJX splits the instances over `devices` (default all)."""
     policy = scripted_policy()
-    run = _runner(backend, instances, policy, horizon)
-    episodes = run(scripted_params(instances), jax.random.PRNGKey(seed), 1)
+    run = _runner(backend, instances, policy, horizon, data_parallel(devices))
+    episodes = run([scripted_params(instances)], [jax.random.PRNGKey(seed)], 1)
     return Evaluation.from_episodes(policy.name, [0], 1, episodes)
 
 
-def _runner(backend: str, instances: EvalInstances, policy: Policy, horizon: int):
-    """run(params, key, chunk) -> EpisodeResults on `backend`; the MJX program is built once."""
+def checkpoints_per_call(checkpoints: int, episodes_per_checkpoint: int, devices: int) -> int:
+    """Checkpoints per program call: at most about TARGET_ENVS episodes per device, in calls of equal size."""
+    most = max(1, TARGET_ENVS * devices // episodes_per_checkpoint)
+    calls = -(-checkpoints // most)
+    return -(-checkpoints // calls)
+
+
+def _runner(backend: str, instances: EvalInstances, policy: Policy, horizon: int, parallel: DataParallel):
+    """run(params, keys, chunk) -> EpisodeResults on `backend` for the policies of several checkpoints:
+    params[c] holds checkpoint c's seeds, whose episodes use keys split(keys[c], (seeds, N)); the MJX
+    program is built once and takes `chunk` policies per call."""
     if backend not in BACKENDS:
         raise MjxTampError(f"backend must be one of {BACKENDS}, got {backend!r}")
     if backend == "mujoco":
         from mjx_tamp.evaluate.cpu import evaluate_policies_cpu
 
-        return lambda params, key, chunk: evaluate_policies_cpu(policy, params, instances, key, horizon)
+        return lambda params, keys, chunk: _concat([evaluate_policies_cpu(policy, p, instances, k, horizon)
+                                                    for p, k in zip(params, keys)])
     from mjx_tamp.env.mjx_env import MjxPushEnv
 
-    evaluate = make_evaluator(MjxPushEnv(instances.scene(), instances.object_index), policy, horizon)
-    return lambda params, key, chunk: evaluate_policies(evaluate, policy, params, instances, key, chunk)
+    evaluate = make_evaluator(MjxPushEnv(instances.scene(), instances.object_index), policy, horizon, parallel)
+
+    def run(params, keys, chunk):
+        stacked = jax.tree_util.tree_map(lambda *x: np.concatenate(x), *params)
+        episode_keys = jnp.concatenate([jax.random.split(k, (policy_count(policy, p), len(instances)))
+                                        for p, k in zip(params, keys)])
+        return evaluate_episodes(evaluate, policy, stacked, instances, episode_keys, chunk)
+
+    return run
+
+
+def _concat(parts: list[EpisodeResults]) -> EpisodeResults:
+    return EpisodeResults(**{f.name: np.concatenate([getattr(p, f.name) for p in parts])
+                             for f in dataclasses.fields(EpisodeResults)})

@@ -7,7 +7,8 @@ A run directory holds
 - checkpoints/<episodes>/: every seed's TQC state after that many episodes per seed, all kept, for
   evaluation (learners.tqc_checkpoint.load_tqc_checkpoint),
 - resume/<episodes>/: the latest whole training carry (replay buffers included).
-Calling `fit` again on the same directory resumes after the last saved round.
+Calling `fit` again on the same directory resumes after the last saved round. Seeds are split over the
+devices of the programs (learners.sharding); checkpoints hold exactly `config.seeds` seeds.
 """
 
 from __future__ import annotations
@@ -66,6 +67,7 @@ def fit(config: OnlineConfig, progs: Programs, out_dir: str | Path, progress: bo
     """
     out = Path(out_dir)
     _check_resumable(out, config)
+    parallel = progs.parallel
     runners = progs.init_runners(config)
     out.mkdir(parents=True, exist_ok=True)
     ckpts = Checkpoints(out / "checkpoints")
@@ -75,20 +77,23 @@ def fit(config: OnlineConfig, progs: Programs, out_dir: str | Path, progress: bo
         start = _last_episodes(resume, config)
         config_io.save(config, out / "config.json")
         if start:
-            runners, _ = resume.restore(start, runners)
+            runners, _ = resume.restore(start, parallel.layout(runners))
+        runners = parallel.shard(runners)
         history = History(out / "metrics.csv", keep_through=start // config.envs)
-        bar = tqdm(total=config.episodes, initial=start, unit="episode", desc="tqc", disable=not progress)
+        bar = tqdm(total=config.episodes, initial=start, unit="episode", desc=f"tqc on {parallel.describe()}",
+                   disable=not progress)
         for round_ in range(start // config.envs + 1, config.rounds + 1):
             tic = time.perf_counter()
             runners, metrics = progs.round(runners, jnp.bool_(round_ > 1))
-            metrics = jax.device_get(metrics)
+            metrics = {k: v[:config.seeds] for k, v in jax.device_get(metrics).items()}
             episodes = round_ * config.envs
             history.append(round_, metrics)
             _check_finite(metrics, round_, ckpts)
             if episodes % config.checkpoint_every == 0 or round_ == config.rounds:
                 meta = tqc_meta(config.tqc, episodes, config.seeds, task.ACTION_DIM, round=round_)
-                ckpts.save(episodes, runners.learner, meta)
-                resume.save(episodes, runners, meta)
+                saved = parallel.take(runners, config.seeds)
+                ckpts.save(episodes, saved.learner, meta)
+                resume.save(episodes, saved, meta)
                 for saving in (ckpts, resume):  # orbax copies to host in the background, and the
                     saving.manager.wait_until_finished()  # next round donates these arrays
                 plot_history(out / "metrics.csv", out / "metrics.png", CURVE_PANELS,
@@ -106,7 +111,7 @@ def fit(config: OnlineConfig, progs: Programs, out_dir: str | Path, progress: bo
         resume.close()
     final = history.last_epoch()
     return OnlineResult(str(out), checkpoints, config.episodes, start or None, final,
-                        _totals(out / "metrics.csv", config.seeds), runners)
+                        _totals(out / "metrics.csv", config.seeds), parallel.take(runners, config.seeds))
 
 
 def _check_resumable(out: Path, config: OnlineConfig) -> None:

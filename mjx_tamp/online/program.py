@@ -7,7 +7,8 @@
    env (collisions.py), then — when `learning` — `updates_per_step` TQC updates on HER minibatches
    of earlier rounds' episodes,
 3. the round's episodes go into the HER buffer as one block.
-`programs` jits the vmap of it over seeds (runners donated), so the host loop only saves and logs.
+`programs` jits the vmap of it over seeds, split over devices (learners.sharding; runners donated),
+so the host loop only saves and logs.
 
 The env is any object with pure `reset(instance) -> state` and `step(state, action) -> state` whose
 state has `.task` (mjx_tamp.env.state.TaskState); `contacts(state) -> (K,) bool` tells which of the
@@ -27,6 +28,7 @@ from flax import struct
 
 from learners import her
 from learners.her import EpisodeBuffer
+from learners.sharding import DataParallel, data_parallel
 from learners.tqc import FEATURE_DIM, GOAL_DIM, TQC, TQCState, make as make_tqc
 from learners.train import seed_keys
 from mjx_tamp.env import task
@@ -139,18 +141,22 @@ class Programs:
     """Compiled programs of a run: all seeds at once (leading axis of every Runner leaf).
 
     - init(keys) -> Runner
-    - round(runners, learning) -> (runners, metrics)   donates `runners`; metrics leaves (S,)
+    - round(runners, learning) -> (runners, metrics)   seeds split over the devices of `parallel`;
+      donates `runners` (pass `parallel.shard(init_runners(...))`); metrics leaves (S,)
     """
 
     tqc: TQC
     init: Callable[..., Runner]
     round: Callable[..., Any]
+    parallel: DataParallel
 
     def init_runners(self, config: OnlineConfig) -> Runner:
         return self.init(seed_keys(config))
 
 
-def programs(config: OnlineConfig, env, contacts: Callable, instances) -> Programs:
+def programs(config: OnlineConfig, env, contacts: Callable, instances, parallel: DataParallel | None = None) -> Programs:
+    """The programs of `config` on the devices of `parallel` (default: the first device)."""
+    parallel = parallel or data_parallel(1)
     tqc = make_tqc(config.tqc, task.ACTION_DIM)
-    round_ = jax.vmap(make_round(config, env, contacts, instances, tqc), in_axes=(0, None))
-    return Programs(tqc, jax.jit(jax.vmap(make_init(config, tqc))), jax.jit(round_, donate_argnums=0))
+    round_ = parallel.map(make_round(config, env, contacts, instances, tqc), in_axes=(0, None))
+    return Programs(tqc, jax.jit(jax.vmap(make_init(config, tqc))), jax.jit(round_, donate_argnums=0), parallel)
