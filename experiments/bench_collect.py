@@ -66,7 +66,8 @@ def run_collect(repo: Path, backend: str, workers: int, demos: int, seed: int, m
         "transitions": record["transitions"], "transitions_first": _transitions(out / "demos.hdf5"),
         "collector_cpu_s": record.get("collector_cpu_s"),
         "collector_peak_rss_mb": record.get("collector_peak_rss_mb"), "any_process_peak_rss_mb": usage.ru_maxrss / 1024,
-        **_worker_memory(out / "parts"),
+        **_worker_memory(out / "parts"), "solve_time_split": _solve_time_split(out / "parts"),
+        **{key: value for key, value in record.items() if key.startswith("mjx_")},
     }
     if keep is None:
         shutil.rmtree(out)
@@ -93,6 +94,19 @@ def _worker_memory(parts: Path) -> dict:
     per_worker = [len(v) for v in by_worker.values()]
     return {"worker_peak_rss_mb": max(peaks), "worker_rss_growth_mb": max(growth),
             "problems_per_worker": [min(per_worker), max(per_worker)]}
+
+
+def _solve_time_split(parts: Path, slow_s: float = 5.0) -> dict:
+    """TAMP solve time [s, wall clock] summed over unsolved problems, problems solved in `slow_s` or
+    more, and the rest: the heavy tail that the mean cost per problem hides."""
+    split = {name: {"problems": 0, "solve_s": 0.0} for name in ("unsolved", f"solved_over_{slow_s:g}s", "solved_fast")}
+    for path in parts.glob("*.npz"):
+        with np.load(path) as f:
+            t = float(f["solve_time_s"])
+            name = "unsolved" if str(f["status"]) == "unsolved" else f"solved_over_{slow_s:g}s" if t >= slow_s else "solved_fast"
+        split[name]["problems"] += 1
+        split[name]["solve_s"] += t
+    return split
 
 
 def stage_worker(problems: int, seed: int) -> None:

@@ -16,6 +16,9 @@ Loop until the budget is spent:
    producers of its inputs), and replan;
 5. when all succeed, check the plan with the concrete values (collision tests included): done if it
    holds, else blame the producers of the values in the violated condition and replan.
+With `give_up_after` = N, an instance whose first N calls all failed counts as exhausted (off by
+default): a sampler that has never produced a value in N tries (a block no base can push anywhere)
+otherwise keeps the loop calling the task planner until the budget is spent.
 """
 
 from __future__ import annotations
@@ -93,6 +96,7 @@ class _Search:
     max_depth: int
     dormant_after: int
     stats: SolveStats
+    give_up_after: int | None = None
     values: dict[str, Any] = field(default_factory=dict)
     facts: Facts = field(default_factory=Facts)
     instances: dict[tuple, _Instance] = field(default_factory=dict)
@@ -130,6 +134,8 @@ class _Search:
                 instance.failures += 1
                 instance.failures_in_a_row += 1
                 _count(self.stats.stream_failures, decl.name, 1)
+                if self.give_up_after is not None and instance.failures == instance.calls >= self.give_up_after:
+                    instance.exhausted = True
             else:
                 instance.failures_in_a_row = 0
             return out
@@ -262,12 +268,15 @@ def solve(
     budget_s: float = DEFAULT_BUDGET_S,
     max_depth: int = DEFAULT_MAX_DEPTH,
     dormant_after: int = DEFAULT_DORMANT_AFTER,
+    give_up_after: int | None = None,
 ) -> Plan:
     """Solve within `budget_s` [s] of wall-clock time; the Plan says solved or why not."""
     check_problem(problem)
+    if give_up_after is not None and give_up_after < 1:
+        raise PlanningError(f"give_up_after must be >= 1 (or None: never), got {give_up_after}")
     start = time.perf_counter()
     stats = SolveStats()
-    search = _Search(problem, start + budget_s, max_depth, dormant_after, stats)
+    search = _Search(problem, start + budget_s, max_depth, dormant_after, stats, give_up_after=give_up_after)
     with until(search.deadline):
         return _loop(search, start, budget_s)
 

@@ -16,6 +16,8 @@ def register(subparsers) -> None:
     p.add_argument("--backend", choices=("mujoco", "mjx"), default="mujoco",
                    help="where the recorded pushes run: MuJoCo C in the workers, or batched on MJX (GPU)")
     p.add_argument("--mjx-batch", type=int, default=256, help="pushes per MJX program call (padded; compiled once)")
+    p.add_argument("--give-up-after", type=int, default=50,
+                   help="the solver gives up a stream instance whose first N calls failed (0: never, the paper's solver)")
     add_json_flag(p)
     p.set_defaults(func=run)
 
@@ -23,7 +25,8 @@ def register(subparsers) -> None:
 def run(args) -> int:
     from mjx_tamp.collect.collector import CollectConfig, collect
 
-    config = CollectConfig(args.demos, args.objects, args.seed, args.budget, args.workers, args.backend, args.mjx_batch)
+    config = CollectConfig(args.demos, args.objects, args.seed, args.budget, args.workers, args.backend, args.mjx_batch,
+                           args.give_up_after or None)
     record = collect(args.out, config, progress=not args.json)
     emit(args, record, f"{record['demos']} demos, {record['transitions']} transitions -> {record['path']} "
                        f"({record['demos_per_s']:.2f} demos/s on {record['backend']}; TAMP solve rate "

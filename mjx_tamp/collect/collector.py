@@ -17,6 +17,7 @@ workers or interruptions.
 from __future__ import annotations
 
 import json
+import os
 import time
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, ThreadPoolExecutor, wait
 from dataclasses import asdict, dataclass
@@ -45,6 +46,9 @@ class CollectConfig:
     workers: int = 1
     backend: str = "mujoco"  # where the recorded pushes run: "mujoco" (C, in the workers) or "mjx"
     mjx_batch: int = 256  # pushes per MJX program call (padded)
+    # A stream instance whose first N calls all failed is given up (planners.solver): a block that no
+    # base can push anywhere otherwise costs the whole budget. None: never (the paper's solver).
+    give_up_after: int | None = 50
 
 
 def collect(out_dir: str | Path, config: CollectConfig, progress: bool = True) -> dict:
@@ -56,8 +60,17 @@ def collect(out_dir: str | Path, config: CollectConfig, progress: bool = True) -
     start = time.perf_counter()
     done = {k: part_status(p) for k, p in finished_parts(out).items()}
     with tqdm(total=config.demos, desc="demos", unit="demo", disable=not progress) as bar:
-        _Dispatch(out, config, done, bar).run()
-    return _merge(out, config, time.perf_counter() - start)
+        dispatch = _Dispatch(out, config, done, bar)
+        dispatch.run()
+    stats = _merge(out, config, time.perf_counter() - start)
+    if dispatch.runner is not None:
+        stats |= {f"mjx_{key}": value for key, value in dispatch.runner.timing.items()}
+    return stats
+
+
+def _worker_init() -> None:
+    """Workers never use an accelerator: keep JAX (imported with the env package) off the GPU."""
+    os.environ["JAX_PLATFORMS"] = "cpu"
 
 
 def _work(out: Path, config: CollectConfig, k: int):
@@ -67,7 +80,7 @@ def _work(out: Path, config: CollectConfig, k: int):
     from mjx_tamp.collect.problem import prepare
     from mjx_tamp.collect.push import part_fields, run_push_mujoco
 
-    prepared = prepare(config.n_objects, config.seed, k, config.budget_s)
+    prepared = prepare(config.n_objects, config.seed, k, config.budget_s, config.give_up_after)
     fields = prepared.fields
     if prepared.start is not None:
         if config.backend == "mjx":
@@ -98,7 +111,7 @@ class _Dispatch:
 
     def run(self) -> None:
         self._advance_frontier()
-        with ProcessPoolExecutor(self.config.workers, mp_context=get_context("spawn")) as pool, \
+        with ProcessPoolExecutor(self.config.workers, mp_context=get_context("spawn"), initializer=_worker_init) as pool, \
                 ThreadPoolExecutor(1, thread_name_prefix="mjx") as device:
             if self.config.backend == "mjx":
                 self.runner = _mjx_runner(self.config)
@@ -215,9 +228,9 @@ def _merge(out: Path, config: CollectConfig, elapsed_s: float) -> dict:
 
 
 def _validate(config: CollectConfig) -> None:
-    if config.demos < 1 or config.workers < 1 or config.mjx_batch < 1:
-        raise MjxTampError(f"demos, workers and mjx_batch must be >= 1, got {config.demos}, {config.workers}, "
-                           f"{config.mjx_batch}")
+    if min(config.demos, config.workers, config.mjx_batch, 1 if config.give_up_after is None else config.give_up_after) < 1:
+        raise MjxTampError(f"demos, workers, mjx_batch and give_up_after must be >= 1, got {config.demos}, "
+                           f"{config.workers}, {config.mjx_batch}, {config.give_up_after}")
     if config.backend not in BACKENDS:
         raise MjxTampError(f"backend must be one of {BACKENDS}, got {config.backend!r}")
 

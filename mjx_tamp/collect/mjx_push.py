@@ -9,6 +9,8 @@ failure flags; batches are padded to `batch` so the program compiles once. The s
 
 from __future__ import annotations
 
+import time
+
 import jax
 import jax.numpy as jnp
 import numpy as np
@@ -37,6 +39,7 @@ class MjxPushRunner:
         self.steps = horizon + SETTLE_STEPS
         self._program = jax.jit(jax.vmap(self._episode))
         self._compiled = None
+        self.timing = {"compile_s": 0.0, "run_s": 0.0, "batches": 0}  # wall-clock seconds, program calls
 
     def _episode(self, qpos, ctrl, p_world_goal, actions):
         env = self.env
@@ -53,9 +56,11 @@ class MjxPushRunner:
     def compile(self) -> None:
         """Compile the program for this batch size now (else on the first run)."""
         if self._compiled is None:
+            start = time.perf_counter()
             m = self.env.model
             shapes = [(self.batch, m.nq), (self.batch, m.nu), (self.batch, 3), (self.batch, self.steps, task.ACTION_DIM)]
             self._compiled = self._program.lower(*(jax.ShapeDtypeStruct(s, jnp.float32) for s in shapes)).compile()
+            self.timing["compile_s"] = time.perf_counter() - start
 
     def run(self, starts: list[PushStart]) -> list[PushRecord]:
         records = []
@@ -74,7 +79,10 @@ class MjxPushRunner:
         for i, s in enumerate(padded):
             actions[i, :len(s.actions)] = s.actions
         arrays = [np.stack([getattr(s, f) for s in padded]).astype(np.float32) for f in ("qpos", "ctrl", "p_world_goal")]
+        start = time.perf_counter()
         obs, states, failed = jax.device_get(self._compiled(*arrays, actions))
+        self.timing["run_s"] += time.perf_counter() - start
+        self.timing["batches"] += 1
         o = self.env.layout.qpos_obj
         records = []
         for i, s in enumerate(starts):

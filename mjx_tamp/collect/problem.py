@@ -25,11 +25,12 @@ def scene_config(n_objects: int, seed: int, k: int) -> SceneConfig:
     return SceneConfig(n_objects=n_objects, n_pushable=1, seed=seed * SEED_STRIDE + k)
 
 
-def prepare(n_objects: int, seed: int, k: int, budget_s: float) -> Prepared:
+def prepare(n_objects: int, seed: int, k: int, budget_s: float, give_up_after: int | None = None) -> Prepared:
+    """`give_up_after`: the solver's (planners.solver): a stream instance failing its first N calls is exhausted."""
     from planners import build_problem, solve
 
     scene = build_scene(scene_config(n_objects, seed, k))
-    plan = solve(build_problem(scene), budget_s=budget_s)
+    plan = solve(build_problem(scene), budget_s=budget_s, give_up_after=give_up_after)
     fields = {"status": "unsolved", "solve_time_s": plan.solve_time_s}
     if not plan.solved:
         return Prepared(scene, fields, None)

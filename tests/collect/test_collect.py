@@ -69,6 +69,7 @@ def test_other_settings_in_the_same_folder_are_refused(reference_run):
 
 @pytest.mark.parametrize("change, message", [
     ({"backend": "gpu"}, "backend must be one of"), ({"workers": 0}, ">= 1"), ({"mjx_batch": 0}, ">= 1"),
+    ({"give_up_after": 0}, ">= 1"),
 ])
 def test_bad_settings_raise_before_any_work(tmp_path, change, message):
     with pytest.raises(MjxTampError, match=message):

@@ -61,6 +61,25 @@ def test_unsolvable_problem_ends_within_budget():
     assert elapsed < 3.0 and plan.solve_time_s < 3.0
 
 
+def test_a_sampler_that_never_succeeds_is_given_up_after_n_calls():
+    def never(o, p, r):
+        while True:
+            yield None
+
+    plan = solve(fake_problem(1, **{"sample-push-goal": never}), budget_s=20.0, give_up_after=5)
+    assert not plan.solved and "no task plan" in plan.reason and plan.solve_time_s < 5
+    assert plan.stats.stream_calls["sample-push-goal"] == 5  # (the fake problem has no table stops)
+
+    def fifth_time(o, p, r):  # four failures, then a value: not given up
+        for k in range(100):
+            yield None if k < 4 else (f"goal-{o}-{r}-{k}",)
+
+    late = solve(fake_problem(1, **{"sample-push-goal": fifth_time}), budget_s=20.0, give_up_after=5)
+    assert late.solved and late.stats.stream_failures["sample-push-goal"] == 4
+    with pytest.raises(PlanningError, match="give_up_after"):
+        solve(fake_problem(1), give_up_after=0)
+
+
 def test_structurally_impossible_goal_is_reported_at_once():
     problem = fake_problem(1)
     impossible = Problem(problem.domain, problem.streams, problem.stream_fns, problem.values,
