@@ -18,6 +18,8 @@ import csv
 import json
 import os
 import shutil
+import time
+from contextlib import contextmanager
 from pathlib import Path
 
 import numpy as np
@@ -38,6 +40,14 @@ class Workspace:
         self.root.mkdir(parents=True, exist_ok=True)
         self._claim()
         _use_compilation_cache(self.root / ".jax_cache")
+
+    @contextmanager
+    def _timed(self, stage: str):
+        """Append the stage's wall time to timings.jsonl (only for work done, not for cached outputs)."""
+        start = time.perf_counter()
+        yield
+        with open(self.root / "timings.jsonl", "a") as f:
+            f.write(json.dumps({"stage": stage, "seconds": round(time.perf_counter() - start, 2)}) + "\n")
 
     def _claim(self) -> None:
         path = self.root / "scale.json"
@@ -61,7 +71,8 @@ class Workspace:
         s = self.scale
         config = CollectConfig(demos=n, n_objects=1, seed=s.collect_seed, budget_s=s.budget_s,
                                workers=min(collect_workers(), n))
-        stats = collect(self.root / "collect", config, progress=self.progress)
+        with self._timed(f"collect {n} demos ({config.workers} workers)"):
+            stats = collect(self.root / "collect", config, progress=self.progress)
         path.parent.mkdir(exist_ok=True)
         _copy_atomic(self.root / "collect" / DATASET, path)
         path.with_suffix(".json").write_text(json.dumps(stats, indent=2) + "\n")
@@ -80,8 +91,9 @@ class Workspace:
             return path
         s = self.scale
         seed = {"eval": s.instance_seed, "train": s.instance_seed + 1}[purpose]
-        instances = tamp_instances(s.instances, n_objects, seed=seed, budget_s=s.budget_s, progress=self.progress,
-                                   workers=min(collect_workers(), s.instances))
+        with self._timed(f"instances {purpose} {n_objects} objects"):
+            instances = tamp_instances(s.instances, n_objects, seed=seed, budget_s=s.budget_s, progress=self.progress,
+                                       workers=min(collect_workers(), s.instances))
         path.parent.mkdir(exist_ok=True)
         return instances.save(path)
 
@@ -94,7 +106,10 @@ class Workspace:
         out = self.root / "runs" / f"{algo}_{n_demos}"
         config = default_config(algo, str(self.demos(n_demos).resolve()), seeds=s.seeds, epochs=s.epochs,
                                 checkpoint_every=s.checkpoint_every, steps_per_epoch=s.steps_per_epoch)
-        fit(with_overrides(config, s.learner_overrides.get(algo, {})), out, progress=self.progress)
+        config = with_overrides(config, s.learner_overrides.get(algo, {}))
+        if not _finished(out, config.epochs):
+            with self._timed(f"train {algo} {n_demos} demos"):
+                fit(config, out, progress=self.progress)
         return out
 
     def tqc_run(self) -> Path:
@@ -108,7 +123,9 @@ class Workspace:
                   "checkpoint_every": str(s.tqc_checkpoint_every)}
         config = with_overrides(OnlineConfig(instances=str(self.instances(1, "train").resolve())),
                                 {**s.tqc_overrides, **fields})
-        train_online(config, out, progress=self.progress)
+        if not _finished(out, config.episodes):
+            with self._timed("train tqc"):
+                train_online(config, out, progress=self.progress)
         return out
 
     # -- evaluation ---------------------------------------------------------------------------
@@ -122,7 +139,8 @@ class Workspace:
         cached = self._cached(name, wanted)
         if cached is not None:
             return cached
-        return self._store(name, evaluate_run(run_dir, load_instances(instances_path), epochs=wanted))
+        with self._timed(f"evaluate {name} ({len(wanted)} checkpoints)"):
+            return self._store(name, evaluate_run(run_dir, load_instances(instances_path), epochs=wanted))
 
     def scripted(self, instances_path: Path):
         """The scripted push (open loop) on the instances."""
@@ -133,7 +151,8 @@ class Workspace:
         cached = self._cached(name, [0])
         if cached is not None:
             return cached
-        return self._store(name, evaluate_scripted(load_instances(instances_path)))
+        with self._timed(f"evaluate {name}"):
+            return self._store(name, evaluate_scripted(load_instances(instances_path)))
 
     def _cached(self, name: str, epochs: list[int]):
         from mjx_tamp.evaluate.results import Evaluation
@@ -161,6 +180,13 @@ class Workspace:
 def per_seed_rates(evaluation) -> np.ndarray:
     """Push success rate of every checkpoint × seed: [C, S]."""
     return np.asarray(evaluation.success, dtype=float).mean(axis=2)
+
+
+def _finished(run_dir: Path, last: int) -> bool:
+    """Whether `run_dir` holds its final checkpoint (epochs, or TQC episodes) already."""
+    from mjx_tamp.evaluate.run import checkpoint_epochs
+
+    return (run_dir / "checkpoints").is_dir() and last in checkpoint_epochs(run_dir)
 
 
 def write_csv(path: Path, header: tuple[str, ...], rows) -> None:

@@ -7,6 +7,7 @@ Each sub-command module defines `register(subparsers)`, which adds its parser an
 from __future__ import annotations
 
 import argparse
+import contextlib
 import importlib
 import sys
 
@@ -31,7 +32,11 @@ def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     from learners.errors import LearnerError
 
+    args.stdout = sys.stdout
     try:
+        if getattr(args, "json", False):  # stdout holds the one JSON object: anything else a library prints goes to stderr
+            with contextlib.redirect_stdout(sys.stderr):
+                return int(args.func(args))
         return int(args.func(args))
     except (MjxTampError, LearnerError) as err:
         print(f"mjx-tamp {args.command}: error: {err}", file=sys.stderr)

@@ -14,8 +14,9 @@ def add_json_flag(parser) -> None:
 def emit(args, record: dict[str, Any], human: str) -> None:
     """Print `record` as JSON when `--json` was given, otherwise the human-readable text."""
     if getattr(args, "json", False):
-        json.dump(record, sys.stdout, default=_to_builtin)
-        sys.stdout.write("\n")
+        out = getattr(args, "stdout", sys.stdout)  # the real stdout (mjx_tamp.cli.main sends other prints to stderr)
+        json.dump(record, out, default=_to_builtin)
+        out.write("\n")
     else:
         print(human)
 

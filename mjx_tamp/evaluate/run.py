@@ -45,15 +45,13 @@ def evaluate_run(run_dir: str | Path, instances: EvalInstances, backend: str = "
     them). The episodes of checkpoint e use the keys split(fold_in(PRNGKey(seed), e), (seeds, N)) on
     either backend, so results depend neither on the device count nor on which checkpoints share a
     program call. For TQC runs the checkpoint numbers are training episodes rather than epochs."""
-    from learners.checkpoint import load_checkpoint
-    from learners.tqc_checkpoint import is_tqc_run, load_tqc_checkpoint
+    from mjx_tamp.evaluate.checkpoints import load_policy_checkpoint
 
     saved = checkpoint_epochs(run_dir)
     epochs = saved if epochs is None else list(epochs)
     if not epochs:
         raise MjxTampError(f"{run_dir} holds no checkpoints yet")
-    load = load_tqc_checkpoint if is_tqc_run(run_dir) else load_checkpoint
-    first = load(run_dir, epochs[0])
+    first = load_policy_checkpoint(run_dir, epochs[0])
     policy = learned_policy(first.learner)
     seeds = first.config.seeds
     parallel = data_parallel(devices)
@@ -64,7 +62,7 @@ def evaluate_run(run_dir: str | Path, instances: EvalInstances, backend: str = "
     for start in range(0, len(epochs), group):
         part = epochs[start:start + group]
         keys = [jax.random.fold_in(jax.random.PRNGKey(seed), e) for e in part]
-        parts.append(run([load(run_dir, e).policy_params() for e in part], keys, parallel.padded(group * seeds)))
+        parts.append(run([load_policy_checkpoint(run_dir, e).policy_params() for e in part], keys, parallel.padded(group * seeds)))
     return Evaluation.from_episodes(policy.name, epochs, seeds, _concat(parts))
 
 
