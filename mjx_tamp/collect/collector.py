@@ -111,6 +111,8 @@ class _Dispatch:
 
     def run(self) -> None:
         self._advance_frontier()
+        if self.demos_before_frontier >= self.config.demos:
+            return  # all there already (a re-run): no workers, no MJX compile
         with ProcessPoolExecutor(self.config.workers, mp_context=get_context("spawn"), initializer=_worker_init) as pool, \
                 ThreadPoolExecutor(1, thread_name_prefix="mjx") as device:
             if self.config.backend == "mjx":
