@@ -9,10 +9,7 @@ contacts with the table and the objects during online training).
 
 from __future__ import annotations
 
-import csv
 import json
-
-import numpy as np
 
 from experiments.exp1 import chosen_epoch, config_name
 from experiments.plots import band_plot
@@ -53,16 +50,14 @@ def run(ws: Workspace) -> dict:
         "scale": s.name, "scripted_push_success": scripted, "offline": offline,
         "tqc": {"seeds": s.tqc_seeds, "interactions": x_tqc, "median": tqc_q[:, 0].tolist(),
                 "iqr": tqc_q[:, 1:].tolist(), "final_median": float(tqc_q[-1, 0]),
-                "best_median": float(tqc_q[:, 0].max()), "contacts": _contact_totals(tqc_dir / "metrics.csv")},
+                "best_median": float(tqc_q[:, 0].max()), "contacts": _arm_contacts(tqc_dir, s.tqc_seeds)},
     }
     (out / "results.json").write_text(json.dumps(results, indent=2) + "\n")
     return results
 
 
-def _contact_totals(path) -> dict[str, list[float]]:
+def _arm_contacts(run_dir, seeds: int) -> dict[str, list[float]]:
     """Per-seed totals over the run of the arm's contact counts (control steps and episodes)."""
-    with open(path, newline="") as f:
-        rows = list(csv.DictReader(f))
-    kinds = [k for k in rows[0] if k.endswith(("_steps", "_episodes")) and "arm_" in k]
-    seeds = sorted({int(r["seed"]) for r in rows})
-    return {k: [float(np.sum([float(r[k]) for r in rows if int(r["seed"]) == s])) for s in seeds] for k in kinds}
+    from mjx_tamp.online.fit import metric_totals
+
+    return {k: v for k, v in metric_totals(run_dir / "metrics.csv", seeds).items() if "arm_" in k}

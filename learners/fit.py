@@ -23,8 +23,9 @@ from learners.checkpoint import Checkpoints, checkpoint_meta
 from learners.config import TrainConfig
 from learners.curves import plot_history
 from learners.dataset import load_dataset
-from learners.errors import LearnerError, NonFiniteLossError
+from learners.errors import LearnerError
 from learners.history import History
+from learners.runs import check_same_run, last_saved, raise_if_non_finite
 from learners.sharding import data_parallel
 from learners.train import programs, seed_keys, spec_of
 
@@ -75,7 +76,7 @@ def fit(config: TrainConfig, out_dir: str | Path, progress: bool = True,
     ckpts = Checkpoints(out / "checkpoints", config.max_checkpoints)
     bar = None
     try:
-        start = _last_epoch(ckpts, config)
+        start = last_saved(ckpts, config.epochs, "epochs", "--epochs", LearnerError)
         config_io.save(config, out / "config.json")
         if start:
             runners, _ = ckpts.restore(start, parallel.layout(runners))
@@ -88,7 +89,8 @@ def fit(config: TrainConfig, out_dir: str | Path, progress: bool = True,
             runners, metrics = progs.epoch(runners, data)
             metrics = {k: v[:config.seeds] for k, v in jax.device_get(metrics).items()}
             history.append(epoch, metrics)
-            _check_finite(metrics, epoch, ckpts)
+            raise_if_non_finite(~(np.isfinite(metrics["train/loss"]) & np.isfinite(metrics["valid/loss"])),
+                                f"at epoch {epoch}", epoch, ckpts, "Lower the learning rates or check the dataset.")
             if epoch % config.checkpoint_every == 0 or epoch == config.epochs:
                 ckpts.save(epoch, parallel.take(runners, config.seeds),
                            checkpoint_meta(config, epoch, spec, dataset.action_dim))
@@ -112,43 +114,6 @@ def fit(config: TrainConfig, out_dir: str | Path, progress: bool = True,
 def _check_resumable(out: Path, config: TrainConfig) -> None:
     """A run already in `out` must differ from `config` at most in `epochs`."""
     path = out / "config.json"
-    if not path.exists():
-        return
-    old = config_io.to_json(dataclasses.replace(config_io.load(path), epochs=config.epochs))
-    new = config_io.to_json(config)
-    if old != new:
-        raise LearnerError(f"{out} holds a run with a different configuration "
-                           f"({', '.join(sorted(_diff(old, new)))}); use a new --out, "
-                           "or the same settings to resume")
-
-
-def _diff(a: dict, b: dict, prefix: str = "") -> list[str]:
-    keys = set(a) | set(b)
-    out = []
-    for k in keys:
-        if isinstance(a.get(k), dict) and isinstance(b.get(k), dict):
-            out += _diff(a[k], b[k], f"{prefix}{k}.")
-        elif a.get(k) != b.get(k):
-            out.append(f"{prefix}{k}")
-    return out
-
-
-def _last_epoch(ckpts: Checkpoints, config: TrainConfig) -> int:
-    saved = ckpts.epochs()
-    if saved and saved[-1] > config.epochs:
-        raise LearnerError(f"{ckpts.directory} already holds epoch {saved[-1]} > --epochs "
-                           f"{config.epochs}; ask for at least {saved[-1]} epochs or use a new --out")
-    return saved[-1] if saved else 0
-
-
-def _check_finite(metrics: dict[str, np.ndarray], epoch: int, ckpts: Checkpoints) -> None:
-    ok = np.isfinite(metrics["train/loss"]) & np.isfinite(metrics["valid/loss"])
-    if ok.all():
-        return
-    seeds = [int(s) for s in np.flatnonzero(~ok)]
-    saved = ckpts.epochs()
-    last = ckpts.path(saved[-1]) if saved else None
-    kept = f"the last good checkpoint is {last}" if last else "no checkpoint was saved yet"
-    raise NonFiniteLossError(
-        f"loss became NaN or infinite at epoch {epoch} for seeds {seeds}; training stopped and "
-        f"{kept}. Lower the learning rates or check the dataset.", epoch, seeds, last)
+    old = (config_io.to_json(dataclasses.replace(config_io.load(path), epochs=config.epochs))
+           if path.exists() else None)
+    check_same_run(out, old, config_io.to_json(config), LearnerError)

@@ -26,8 +26,8 @@ from tqdm.auto import tqdm
 
 from learners.checkpoint import Checkpoints
 from learners.curves import plot_history
-from learners.errors import NonFiniteLossError
 from learners.history import History
+from learners.runs import check_same_run, last_saved, raise_if_non_finite
 from learners.tqc_checkpoint import tqc_meta
 from mjx_tamp.env import task
 from mjx_tamp.online import config as config_io
@@ -74,7 +74,7 @@ def fit(config: OnlineConfig, progs: Programs, out_dir: str | Path, progress: bo
     resume = Checkpoints(out / "resume", max_to_keep=1)
     bar = None
     try:
-        start = _last_episodes(resume, config)
+        start = last_saved(resume, config.episodes, "episodes", "--episodes", OnlineConfigError)
         config_io.save(config, out / "config.json")
         if start:
             runners, _ = resume.restore(start, parallel.layout(runners))
@@ -88,7 +88,8 @@ def fit(config: OnlineConfig, progs: Programs, out_dir: str | Path, progress: bo
             metrics = {k: v[:config.seeds] for k, v in jax.device_get(metrics).items()}
             episodes = round_ * config.envs
             history.append(round_, metrics)
-            _check_finite(metrics, round_, ckpts)
+            raise_if_non_finite(_non_finite(metrics), f"in round {round_}", round_, ckpts,
+                                "Lower the learning rate or check the instances.")
             if episodes % config.checkpoint_every == 0 or round_ == config.rounds:
                 meta = tqc_meta(config.tqc, episodes, config.seeds, task.ACTION_DIM, round=round_)
                 saved = parallel.take(runners, config.seeds)
@@ -111,46 +112,26 @@ def fit(config: OnlineConfig, progs: Programs, out_dir: str | Path, progress: bo
         resume.close()
     final = history.last_epoch()
     return OnlineResult(str(out), checkpoints, config.episodes, start or None, final,
-                        _totals(out / "metrics.csv", config.seeds), parallel.take(runners, config.seeds))
+                        metric_totals(out / "metrics.csv", config.seeds), parallel.take(runners, config.seeds))
 
 
 def _check_resumable(out: Path, config: OnlineConfig) -> None:
     """A run already in `out` must differ from `config` at most in `episodes`."""
     path = out / "config.json"
-    if not path.exists():
-        return
-    old = config_io.to_json(dataclasses.replace(config_io.load(path), episodes=config.episodes))
-    new = config_io.to_json(config)
-    if old != new:
-        changed = sorted(k for k in old if old[k] != new[k])
-        raise OnlineConfigError(f"{out} holds a run with a different configuration ({', '.join(changed)}); "
-                                "use a new --out, or the same settings to resume")
+    old = (config_io.to_json(dataclasses.replace(config_io.load(path), episodes=config.episodes))
+           if path.exists() else None)
+    check_same_run(out, old, config_io.to_json(config), OnlineConfigError)
 
 
-def _last_episodes(resume: Checkpoints, config: OnlineConfig) -> int:
-    saved = resume.epochs()
-    if saved and saved[-1] > config.episodes:
-        raise OnlineConfigError(f"{resume.directory} already holds {saved[-1]} episodes > --episodes "
-                                f"{config.episodes}; ask for at least {saved[-1]} or use a new --out")
-    return saved[-1] if saved else 0
-
-
-def _check_finite(metrics: dict[str, np.ndarray], round_: int, ckpts: Checkpoints) -> None:
+def _non_finite(metrics: dict[str, np.ndarray]) -> np.ndarray:
+    """Per seed: any metric of the round is NaN or infinite."""
     bad = np.zeros_like(np.asarray(metrics["success_rate"]), bool)
     for value in metrics.values():
         bad |= ~np.isfinite(np.asarray(value, float))
-    if not bad.any():
-        return
-    seeds = [int(s) for s in np.flatnonzero(bad)]
-    saved = ckpts.epochs()
-    last = ckpts.path(saved[-1]) if saved else None
-    kept = f"the last good checkpoint is {last}" if last else "no checkpoint was saved yet"
-    raise NonFiniteLossError(
-        f"training became NaN or infinite in round {round_} for seeds {seeds}; training stopped and {kept}. "
-        "Lower the learning rate or check the instances.", round_, seeds, last)
+    return bad
 
 
-def _totals(path: Path, seeds: int) -> dict[str, list[float]]:
+def metric_totals(path: Path, seeds: int) -> dict[str, list[float]]:
     """Sums over all rounds in metrics.csv of the counted metrics, per seed."""
     totals: dict[str, list[float]] = {}
     with path.open(newline="") as f:
