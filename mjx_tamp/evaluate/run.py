@@ -22,6 +22,9 @@ log = logging.getLogger(__name__)
 
 BACKENDS = ("mjx", "mujoco")
 TARGET_ENVS = 32_768  # parallel episodes per device and MJX program call: where one GPU saturates (BENCHMARKS.md)
+# On XLA:CPU, programs of more than about 100 parallel episodes were seen to stall (every runtime thread
+# waiting, no progress; 150 and 300 episodes stalled, 60 and 80 ran): CPU calls hold at most this many.
+CPU_EPISODES_PER_CALL = 64
 
 
 def checkpoint_epochs(run_dir: str | Path) -> list[int]:
@@ -62,7 +65,10 @@ def evaluate_run(run_dir: str | Path, instances: EvalInstances, backend: str = "
     for start in range(0, len(epochs), group):
         part = epochs[start:start + group]
         keys = [jax.random.fold_in(jax.random.PRNGKey(seed), e) for e in part]
-        parts.append(run([load_policy_checkpoint(run_dir, e).policy_params() for e in part], keys, parallel.padded(group * seeds)))
+        chunk = parallel.padded(group * seeds)
+        if jax.default_backend() == "cpu":
+            chunk = min(chunk, parallel.padded(max(1, CPU_EPISODES_PER_CALL // len(instances))))
+        parts.append(run([load_policy_checkpoint(run_dir, e).policy_params() for e in part], keys, chunk))
     return Evaluation.from_episodes(policy.name, epochs, seeds, _concat(parts))
 
 
