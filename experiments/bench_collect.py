@@ -37,7 +37,6 @@ import numpy as np
 
 ROOT = Path(__file__).resolve().parents[1]
 PAPER_TRANSITIONS = {100: 8_333, 1_000: 83_342, 10_000: 825_770}
-CPU_XLA_FLAGS = "--xla_cpu_use_fusion_emitters=false"  # MJX on XLA:CPU (tests/conftest.py)
 
 
 def run_collect(repo: Path, backend: str, workers: int, demos: int, seed: int, mjx_batch: int, keep: Path | None) -> dict:
@@ -47,7 +46,6 @@ def run_collect(repo: Path, backend: str, workers: int, demos: int, seed: int, m
     if backend != "mujoco":
         cmd += ["--backend", backend, "--mjx-batch", str(mjx_batch)]
     env = _env(repo)
-    env.setdefault("XLA_FLAGS", CPU_XLA_FLAGS if _gpu_name() is None else "")
     start = time.perf_counter()
     proc = subprocess.Popen(cmd, cwd=repo, env=env, stdout=subprocess.PIPE, text=True)
     stdout = proc.stdout.read()

@@ -20,12 +20,12 @@ select rows; rows merge into an existing `--out` file, so the parts can run as s
 
 from __future__ import annotations
 
-import os
 import sys
 
 if __name__ == "__main__" and "--tiny" in sys.argv:  # fake CPU devices exist only if set before JAX starts
-    os.environ["XLA_FLAGS"] = " ".join([os.environ.get("XLA_FLAGS", ""), "--xla_force_host_platform_device_count=4",
-                                        "--xla_cpu_use_fusion_emitters=false"]).strip()
+    from mjx_tamp.xla import configure_cpu
+
+    configure_cpu(("--xla_force_host_platform_device_count=4",))
 
 import argparse  # noqa: E402
 import json  # noqa: E402

@@ -4,12 +4,9 @@ MJX inside scan/vmap on XLA:CPU (jax 0.10) runs about 1000x slower and compiles 
 XLA's CPU fusion emitters; turn them off before JAX creates its CPU backend.
 """
 
-import os
+from mjx_tamp.xla import configure_cpu
 
-_FLAG = "--xla_cpu_use_fusion_emitters=false"
-if _FLAG not in os.environ.get("XLA_FLAGS", ""):
-    os.environ["XLA_FLAGS"] = (os.environ.get("XLA_FLAGS", "") + " " + _FLAG).strip()
-
+configure_cpu()  # before JAX starts; subprocesses of tests inherit XLA_FLAGS
 
 import pytest  # noqa: E402  (after the flag: JAX must not start first)
 

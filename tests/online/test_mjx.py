@@ -22,7 +22,7 @@ ROOT = Path(__file__).resolve().parents[2]
 
 def test_mjx_training_counts_contacts_and_its_checkpoint_evaluates(tmp_path):
     path = reference_instances(2, seed=0).save(tmp_path / "instances.npz")
-    env = {**os.environ, "XLA_FLAGS": "--xla_cpu_use_fusion_emitters=false",
+    env = {**os.environ,  # XLA_FLAGS from tests/conftest.py
            "PYTHONPATH": os.pathsep.join([str(ROOT), os.environ.get("PYTHONPATH", "")])}
     proc = subprocess.run([sys.executable, "-m", "tests.online.mjx_run", str(path), str(tmp_path / "run")],
                           capture_output=True, text=True, env=env, cwd=ROOT, timeout=900)
