@@ -4,18 +4,25 @@
 process (planners/fd_translate_worker.py, restarted when needed) and runs the `downward` search
 binary, both under one wall-clock limit: a process that would outlast it is killed, so a call never
 outlasts its timeout by more than process start-up.
+
+The search is deterministic, so each process keeps the last `PLAN_CACHE_SIZE` solved or unsolvable
+answers by the hash of (search, domain, problem) text: the focused solver often poses the very same
+optimistic task again, within a problem and across problems of one scene family (74 % of the calls of
+40 one-block problems repeat an earlier text). Timeouts and errors are not kept.
 """
 
 from __future__ import annotations
 
 import atexit
+import hashlib
 import importlib.util
 import select
 import subprocess
 import sys
 import tempfile
 import time
-from dataclasses import dataclass
+from collections import OrderedDict
+from dataclasses import dataclass, replace
 from functools import cache
 from pathlib import Path
 
@@ -25,6 +32,7 @@ from mjx_tamp.errors import PlanningError
 # predicates). Eager weighted A* without preferred operators took minutes on some optimistic tasks.
 DEFAULT_SEARCH = ("--evaluator", "h=ff()", "--search", "lazy_wastar([h], preferred=[h], w=3)")
 SEARCH_UNSOLVABLE = (11, 12)  # Fast Downward exit codes: unsolvable (incomplete / complete search)
+PLAN_CACHE_SIZE = 4096  # answers kept per process (a few MB; memory stays flat over long collections)
 
 
 @dataclass(frozen=True)
@@ -34,6 +42,7 @@ class TaskPlanResult:
     cost: int | None = None
     time_s: float = 0.0
     message: str = ""
+    cached: bool = False  # the answer of an earlier identical call
 
     @property
     def solved(self) -> bool:
@@ -90,8 +99,24 @@ atexit.register(_TRANSLATOR.close)
 
 
 def find_plan(domain_pddl: str, problem_pddl: str, timeout_s: float, search: tuple[str, ...] = DEFAULT_SEARCH) -> TaskPlanResult:
-    """Plan with Fast Downward within `timeout_s` [s] of wall-clock time."""
+    """Plan with Fast Downward within `timeout_s` [s] of wall-clock time (a repeated task: from the cache)."""
     start = time.perf_counter()
+    key = hashlib.sha1("\0".join((*search, domain_pddl, problem_pddl)).encode()).digest()
+    if key in _PLAN_CACHE:
+        _PLAN_CACHE.move_to_end(key)
+        return replace(_PLAN_CACHE[key], time_s=time.perf_counter() - start, cached=True)
+    result = _search(domain_pddl, problem_pddl, timeout_s, search, start)
+    if result.status in ("solved", "unsolvable"):
+        _PLAN_CACHE[key] = result
+        if len(_PLAN_CACHE) > PLAN_CACHE_SIZE:
+            _PLAN_CACHE.popitem(last=False)
+    return result
+
+
+_PLAN_CACHE: OrderedDict[bytes, TaskPlanResult] = OrderedDict()
+
+
+def _search(domain_pddl: str, problem_pddl: str, timeout_s: float, search: tuple[str, ...], start: float) -> TaskPlanResult:
     bin_dir = downward_bin_dir()
     with tempfile.TemporaryDirectory(prefix="mjx_tamp_fd_") as tmp:
         tmp_dir = Path(tmp)

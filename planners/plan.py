@@ -18,6 +18,7 @@ class Step:
 @dataclass
 class SolveStats:
     task_plans: int = 0  # Fast Downward calls
+    task_plans_cached: int = 0  # of them, answered from planners.downward's cache
     task_plan_time_s: float = 0.0
     stream_calls: dict[str, int] = field(default_factory=dict)
     stream_failures: dict[str, int] = field(default_factory=dict)

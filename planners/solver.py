@@ -212,6 +212,7 @@ class _Search:
         problem_pddl = writer.render_problem(domain, objects, init, costs, self.problem.goal)
         result = find_plan(self.domain_pddl, problem_pddl, timeout_s=self.deadline - time.perf_counter())
         self.stats.task_plans += 1
+        self.stats.task_plans_cached += result.cached
         self.stats.task_plan_time_s += result.time_s
         return result
 

@@ -40,7 +40,7 @@ def run(args) -> int:
              + ("" if plan.solved else f": {plan.reason}")]
     lines += [f"  {k + 1}. {s.pddl}" for k, s in enumerate(plan.steps)]
     stats = plan.stats
-    lines.append(f"task planner: {stats.task_plans} calls, {stats.task_plan_time_s:.2f} s")
+    lines.append(f"task planner: {stats.task_plans} calls ({stats.task_plans_cached} cached), {stats.task_plan_time_s:.2f} s")
     lines += [f"  stream {name}: {calls} calls, {stats.stream_failures.get(name, 0)} failed, {stats.stream_time_s[name]:.2f} s"
               for name, calls in sorted(stats.stream_calls.items())]
     if args.execute and plan.solved:

@@ -28,8 +28,19 @@ def test_reports_unsolvable():
 
 
 def test_time_limit_is_kept_and_errors_are_reported():
+    fresh = problem("(link c a)")  # a text no other test plans, so no cached answer
     start = time.perf_counter()
-    assert find_plan(DOMAIN, problem(), timeout_s=0.001).status == "timeout"
+    assert find_plan(DOMAIN, fresh, timeout_s=0.001).status == "timeout"
     assert time.perf_counter() - start < 1.0
     assert find_plan(DOMAIN, "(define (problem", timeout_s=10).status == "error"
-    assert find_plan(DOMAIN, problem(), timeout_s=10).solved  # the translator worker restarts
+    result = find_plan(DOMAIN, fresh, timeout_s=10)  # the translator worker restarts; timeouts are not cached
+    assert result.solved and not result.cached
+
+
+def test_repeated_task_answered_from_cache():
+    first = find_plan(DOMAIN, problem("(link a c)"), timeout_s=10)
+    again = find_plan(DOMAIN, problem("(link a c)"), timeout_s=0.001)
+    assert first.solved and not first.cached and first.steps == (("go", ("a", "c")),)
+    assert again.cached and again.steps == first.steps and again.cost == first.cost
+    assert find_plan(DOMAIN, problem("(blocked b) (link c a)"), timeout_s=10).status == "unsolvable"
+    assert find_plan(DOMAIN, problem("(blocked b) (link c a)"), timeout_s=0.001).cached
