@@ -1,7 +1,11 @@
-"""Joint-space motion planning: straight line when free, else OMPL RRT-Connect.
+"""Joint-space motion planning: straight line when free, else OMPL RRT-Connect and shortcuts.
 
 `plan_joint_path(is_valid, q_start, q_goal, lower, upper, ...)` returns a dense collision-checked path
 (rows are configurations, consecutive rows at most `max_step_rad` apart in every joint) or None.
+
+RRT-Connect's waypoints are shortened greedily (from each kept waypoint, straight to the farthest
+later one that is free), a deterministic shortcut that needs no random restarts: OMPL's simplifyMax
+run to convergence made 87 % of the collision checks of a one-block TAMP problem.
 """
 
 from __future__ import annotations
@@ -23,13 +27,41 @@ def interpolate(q_a: np.ndarray, q_b: np.ndarray, max_step: float) -> np.ndarray
     return q_a + (q_b - q_a) * np.linspace(0.0, 1.0, n + 1)[:, None]
 
 
-def densify(waypoints: np.ndarray, max_step: float) -> np.ndarray:
-    parts = [interpolate(a, b, max_step)[:-1] for a, b in zip(waypoints[:-1], waypoints[1:])]
-    return np.vstack(parts + [waypoints[-1:]])
-
-
 def path_is_valid(is_valid: Callable[[np.ndarray], bool], path: np.ndarray) -> bool:
-    return all(is_valid(q) for q in path)
+    """Every row valid; rows are checked coarse to fine (bisection order), so a blocked path fails early."""
+    return all(is_valid(path[k]) for k in _bisection_order(len(path)))
+
+
+def _bisection_order(n: int) -> list[int]:
+    """0 .. n-1, the ends first, then midpoints of ever finer halvings."""
+    order, seen, spans = [0, n - 1] if n > 1 else [0], {0, n - 1}, [(0, n - 1)]
+    while spans:
+        finer = []
+        for a, b in spans:
+            if b - a > 1:
+                m = (a + b) // 2
+                if m not in seen:
+                    seen.add(m)
+                    order.append(m)
+                finer += [(a, m), (m, b)]
+        spans = finer
+    return order
+
+
+def shortcut(is_valid: Callable[[np.ndarray], bool], waypoints: np.ndarray, max_step: float) -> np.ndarray | None:
+    """Dense path through a subset of `waypoints`: from each kept one, straight to the farthest later
+    waypoint whose segment is free. None when even consecutive waypoints are not joined freely."""
+    parts, i, last = [], 0, len(waypoints) - 1
+    while i < last:
+        for j in range(last, i, -1):
+            segment = interpolate(waypoints[i], waypoints[j], max_step)
+            if path_is_valid(is_valid, segment):
+                break
+        else:
+            return None
+        parts.append(segment[:-1])
+        i = j
+    return np.vstack(parts + [waypoints[-1:]])
 
 
 def plan_joint_path(
@@ -76,8 +108,6 @@ def plan_joint_path(
     setup.setPlanner(og.RRTConnect(setup.getSpaceInformation()))
     if not setup.solve(time_limit_s) or not setup.haveExactSolutionPath():
         return None
-    setup.getPathSimplifier().simplifyMax(setup.getSolutionPath())  # to convergence: CPU-load independent
     solution = setup.getSolutionPath()
     waypoints = np.array([[solution.getState(k)[i] for i in range(n)] for k in range(solution.getStateCount())])
-    path = densify(waypoints, max_step_rad)
-    return path if path_is_valid(is_valid, path) else None
+    return shortcut(is_valid, waypoints, max_step_rad)
