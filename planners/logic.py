@@ -10,11 +10,13 @@ from planners.pddl import EQUALITY, Atom, Domain, Literal
 
 
 class Facts:
-    """A set of ground atoms indexed by predicate, iterated in insertion order (dicts, not sets: the
-    order of string hashes changes with every interpreter, and matching order steers the search)."""
+    """A set of ground atoms indexed by predicate and by (predicate, position, value), iterated in
+    insertion order (dicts, not sets: the order of string hashes changes with every interpreter, and
+    matching order steers the search)."""
 
     def __init__(self, atoms: Iterable[Atom] = ()):
         self._by_pred: dict[str, dict[tuple[str, ...], None]] = defaultdict(dict)
+        self._by_value: dict[tuple[str, int, str], dict[tuple[str, ...], None]] = defaultdict(dict)
         for atom in atoms:
             self.add(atom)
 
@@ -24,16 +26,26 @@ class Facts:
         if atom.args in args:
             return False
         args[atom.args] = None
+        for i, value in enumerate(atom.args):
+            self._by_value[(atom.pred, i, value)][atom.args] = None
         return True
 
     def discard(self, atom: Atom) -> None:
-        self._by_pred[atom.pred].pop(atom.args, None)
+        args = self._by_pred[atom.pred]
+        if atom.args in args:
+            del args[atom.args]
+            for i, value in enumerate(atom.args):
+                del self._by_value[(atom.pred, i, value)][atom.args]
 
     def __contains__(self, atom: Atom) -> bool:
         return atom.args in self._by_pred.get(atom.pred, ())
 
     def args_of(self, pred: str) -> Collection[tuple[str, ...]]:
         return self._by_pred.get(pred, {}).keys()
+
+    def args_with(self, pred: str, position: int, value: str) -> Collection[tuple[str, ...]]:
+        """Arguments of the `pred` facts holding `value` at `position`, in insertion order."""
+        return self._by_value.get((pred, position, value), {}).keys()
 
     def atoms(self) -> Iterator[Atom]:
         for pred, tuples in self._by_pred.items():
@@ -44,6 +56,8 @@ class Facts:
         out = Facts()
         for pred, tuples in self._by_pred.items():
             out._by_pred[pred] = dict(tuples)
+        for key, tuples in self._by_value.items():
+            out._by_value[key] = dict(tuples)
         return out
 
 
@@ -107,7 +121,9 @@ def _join(joins, checks, facts: Facts, state, binding):
     literal = min(joins, key=lambda l: len(facts.args_of(l.atom.pred)))
     rest = [l for l in joins if l is not literal]
     fixed, same, free = _pattern(literal.atom.args, binding)
-    for args in facts.args_of(literal.atom.pred):
+    pred = literal.atom.pred
+    candidates = min((facts.args_with(pred, i, v) for i, v in fixed), key=len) if fixed else facts.args_of(pred)
+    for args in candidates:
         if all(args[i] == v for i, v in fixed) and all(args[i] == args[j] for i, j in same):
             extended = dict(binding)
             for i, var in free:
