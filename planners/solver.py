@@ -167,10 +167,17 @@ class _Search:
         task = _OptimisticTask(self.facts.copy(), [], {}, [])
         depth: dict[str, int] = {}
         seen = set()
+        # A stream is matched again only when a fact of a predicate of its domain was added since
+        # its last match (else every binding is in `seen`): `added` counts facts added, `last_added`
+        # is that count at the latest addition per predicate, `matched_at` the count at each match.
+        added, last_added, matched_at = 0, {}, {}
         changed = True
         while changed and time.perf_counter() < self.deadline:
             changed = False
-            for decl in self.problem.streams:
+            for k, decl in enumerate(self.problem.streams):
+                if k in matched_at and all(last_added.get(a.pred, 0) <= matched_at[k] for a in decl.domain):
+                    continue
+                matched_at[k] = added
                 for binding in list(match(_positive(decl.domain), task.facts)):
                     inputs = tuple(binding[v] for v in decl.inputs)
                     if (decl.name, inputs) in seen:
@@ -195,7 +202,9 @@ class _Search:
                         depth[name] = level + 1
                         task.producer[name] = index
                     for atom in decl.certified:
-                        task.facts.add(atom.substitute(binding))
+                        if task.facts.add(atom.substitute(binding)):
+                            added += 1
+                            last_added[atom.pred] = added
                     changed = True
         return task
 
