@@ -234,7 +234,9 @@ class TiagoStreams:
             psi = self.rng.uniform(-np.pi, np.pi)
             u = np.array([np.cos(psi), np.sin(psi)])
             yaw = float(psi + np.pi)
-            r = r_min
+            r, r_blocked = r_min, w.base_blocked_along(target_xy, u, r_min, r_max)
+            while r <= r_blocked:  # base_ok would refuse these without a query: step over them
+                r += 0.02
             while r <= r_max and not w.base_ok(np.array([*(target_xy + r * u), yaw]), torso_high):
                 r += 0.02
             if r > r_max:

@@ -215,6 +215,27 @@ class TiagoWorld:
             return False
         return self.robot_ok(BaseConf(*xy_yaw, torso), self.home_arm, FINGERS_OPEN_M)
 
+    def base_blocked_along(self, origin_xy: np.ndarray, u: np.ndarray, r_lo: float, r_hi: float) -> float:
+        """The largest r in [r_lo, r_hi] (to 1e-9 m) such that every base centre origin_xy + s * u, s in
+        [r_lo, r], certainly penetrates the table (base_ok answers False without a query); r_lo - 1
+        when origin_xy + r_lo * u does not. The planar table distance is convex along the ray, so the
+        bases it puts too close form one interval, found by bisection."""
+        cut = self._base_cut_m
+
+        def blocked(r: float) -> bool:
+            xy = origin_xy + r * u
+            return self.table_distance_xy(xy[0], xy[1]) < cut
+
+        if cut is None or not blocked(r_lo):
+            return r_lo - 1.0
+        if blocked(r_hi):
+            return r_hi
+        lo, hi = r_lo, r_hi
+        while hi - lo > 1e-9:
+            mid = 0.5 * (lo + hi)
+            lo, hi = (mid, hi) if blocked(mid) else (lo, mid)
+        return lo
+
     def _base_penetration_distance(self) -> float | None:
         """Planar distance [m] of the base centre from the table below which the base capsule penetrates
         the table deeper than the checker's tolerance (less a safety band), or None when the base geom
