@@ -19,6 +19,7 @@ from __future__ import annotations
 import json
 import os
 import time
+from collections.abc import Sequence
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, ThreadPoolExecutor, wait
 from dataclasses import asdict, dataclass
 from multiprocessing import get_context
@@ -203,16 +204,17 @@ def _merge(out: Path, config: CollectConfig, elapsed_s: float) -> dict:
     from learners.writer import write_episodes
     from mjx_tamp.collect.memory import peak_resident_mb
 
-    episodes, attrs, scripted, statuses = [], [], [], []
+    demo_parts, attrs, scripted, statuses = [], [], [], []
     for k, path in sorted(finished_parts(out).items()):
-        with np.load(path) as f:
+        with np.load(path) as f:  # reads only the members asked for
             statuses.append(str(f["status"]))
-            if statuses[-1] == "demo" and len(episodes) < config.demos:
-                episodes.append({key[3:]: f[key] for key in f.files if key.startswith("ep_")})
+            if statuses[-1] == "demo" and len(demo_parts) < config.demos:
+                demo_parts.append(path)
                 attrs.append({"tamp_goal": f["tamp_goal"], "scripted_success": bool(f["scripted_success"]),
                               "problem": k, "raw_steps": int(f["raw_steps"])})
             if "scripted_success" in f.files:
                 scripted.append(bool(f["scripted_success"]))
+    episodes = _PartEpisodes(demo_parts)
     env_args = {"env_name": "MjxTampPush", "env_type": "mjx_tamp",
                 "env_kwargs": {"scene": asdict(SceneConfig(n_objects=config.n_objects, n_pushable=1, seed=config.seed)),
                                "ctrl_dt_s": task.CTRL_DT_S, "max_dq_rad": task.MAX_DQ_RAD,
@@ -227,6 +229,22 @@ def _merge(out: Path, config: CollectConfig, elapsed_s: float) -> dict:
             "scripted_success_rate": float(np.mean(scripted)) if scripted else 0.0,
             "discarded": statuses.count("discarded"), "diverged": statuses.count("diverged"),
             "collector_peak_rss_mb": peak_resident_mb(), "collector_cpu_s": time.process_time()}
+
+
+class _PartEpisodes(Sequence):
+    """The episodes of demo part files, each loaded when asked for (memory stays flat at merge)."""
+
+    def __init__(self, paths: list[Path]):
+        self.paths = paths
+
+    def __len__(self) -> int:
+        return len(self.paths)
+
+    def __getitem__(self, i: int) -> dict:
+        import numpy as np
+
+        with np.load(self.paths[i]) as f:
+            return {key[3:]: f[key] for key in f.files if key.startswith("ep_")}
 
 
 def _validate(config: CollectConfig) -> None:
