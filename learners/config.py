@@ -67,19 +67,28 @@ def load(path: Path) -> TrainConfig:
 
 def with_overrides(config: TrainConfig, overrides: dict[str, str]) -> TrainConfig:
     """Replace fields by dotted name, values given as JSON text: {"algo.hidden_dim": "32"}."""
-    record = to_json(config)
+    try:
+        return from_json(set_dotted(to_json(config), overrides, fixed=("name",)))
+    except KeyError as err:
+        raise LearnerError(f"no configuration field {err.args[0]!r}; see config.json of a run for names") from None
+
+
+def set_dotted(record: dict[str, Any], overrides: dict[str, str], fixed: tuple[str, ...] = ()) -> dict[str, Any]:
+    """`record` (nested dicts, changed in place) with fields set by dotted name from JSON text (text
+    that is not JSON is kept as a string); KeyError(dotted name) for a field that does not exist or
+    is one of `fixed`."""
     for dotted, text in overrides.items():
         *parents, leaf = dotted.split(".")
         node = record
         for part in parents:
             node = node.get(part) if isinstance(node, dict) else None
-        if not isinstance(node, dict) or leaf not in node or leaf == "name":
-            raise LearnerError(f"no configuration field {dotted!r}; see config.json of a run for names")
+        if not isinstance(node, dict) or leaf not in node or leaf in fixed:
+            raise KeyError(dotted)
         try:
             node[leaf] = json.loads(text)
         except json.JSONDecodeError:
             node[leaf] = text
-    return from_json(record)
+    return record
 
 
 def _build(cls, values: dict[str, Any], **built):

@@ -18,6 +18,7 @@ import json
 from pathlib import Path
 from typing import Any
 
+from learners.config import set_dotted
 from learners.her import HERConfig
 from learners.tqc import TQCConfig
 from mjx_tamp.errors import MjxTampError
@@ -84,19 +85,10 @@ def load(path: Path) -> OnlineConfig:
 
 def with_overrides(config: OnlineConfig, overrides: dict[str, str]) -> OnlineConfig:
     """Replace fields by dotted name, values as JSON text: {"tqc.hidden": "[64, 64]", "envs": "8"}."""
-    record = to_json(config)
-    for dotted, text in overrides.items():
-        *parents, leaf = dotted.split(".")
-        node = record
-        for part in parents:
-            node = node.get(part) if isinstance(node, dict) else None
-        if not isinstance(node, dict) or leaf not in node:
-            raise OnlineConfigError(f"no configuration field {dotted!r}; see config.json of a run for names")
-        try:
-            node[leaf] = json.loads(text)
-        except json.JSONDecodeError:
-            node[leaf] = text
-    return from_json(record)
+    try:
+        return from_json(set_dotted(to_json(config), overrides))
+    except KeyError as err:
+        raise OnlineConfigError(f"no configuration field {err.args[0]!r}; see config.json of a run for names") from None
 
 
 def _build(cls, values: dict[str, Any]):
