@@ -8,7 +8,9 @@ that saved them, so a checkpoint written on several devices loads on one and vic
 
 from __future__ import annotations
 
+import contextlib
 import dataclasses
+from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
@@ -86,14 +88,7 @@ class Restored:
 
 def load_checkpoint(run_dir: str | Path, epoch: int | None = None) -> Restored:
     """The checkpoint of `run_dir` at `epoch` (default: the latest)."""
-    ckpts = Checkpoints(Path(run_dir) / "checkpoints", read_only=True)
-    try:
-        saved = ckpts.epochs()
-        if not saved:
-            raise LearnerError(f"{run_dir} holds no checkpoints; train first with `mjx-tamp train`")
-        epoch = saved[-1] if epoch is None else epoch
-        if epoch not in saved:
-            raise LearnerError(f"{run_dir} has no checkpoint at epoch {epoch}; saved epochs: {saved}")
+    with saved_step(run_dir, epoch, "at epoch {}", "mjx-tamp train") as (ckpts, epoch):
         meta = ckpts.read_meta(epoch)
         config = config_io.from_json(meta["config"])
         dims = meta["dims"]
@@ -101,6 +96,21 @@ def load_checkpoint(run_dir: str | Path, epoch: int | None = None) -> Restored:
         progs = programs(config, dims["action"])
         like = jax.eval_shape(lambda: progs.init_runners(seed_keys(config), spec))
         runners, _ = ckpts.restore(epoch, like)
+    return Restored(config, progs.learner, runners.state, epoch)
+
+
+@contextlib.contextmanager
+def saved_step(run_dir: str | Path, step: int | None, which: str, train_command: str) -> Iterator[tuple[Checkpoints, int]]:
+    """The read-only checkpoints of `run_dir` and the saved `step` to restore (default: the latest);
+    LearnerError when there is none or not that one (`which` names a step in messages: "at epoch {}")."""
+    ckpts = Checkpoints(Path(run_dir) / "checkpoints", read_only=True)
+    try:
+        saved = ckpts.epochs()
+        if not saved:
+            raise LearnerError(f"{run_dir} holds no checkpoints; train first with `{train_command}`")
+        step = saved[-1] if step is None else step
+        if step not in saved:
+            raise LearnerError(f"{run_dir} has no checkpoint {which.format(step)}; saved: {saved}")
+        yield ckpts, step
     finally:
         ckpts.close()
-    return Restored(config, progs.learner, runners.state, epoch)

@@ -12,8 +12,7 @@ from typing import Any
 
 import jax
 
-from learners.checkpoint import Checkpoints, Restored
-from learners.errors import LearnerError
+from learners.checkpoint import Checkpoints, Restored, saved_step
 from learners.tqc import TQCConfig, make
 
 
@@ -48,14 +47,7 @@ def load_tqc_checkpoint(run_dir: str | Path, episodes: int | None = None) -> Res
     TQCState) has a leading seed axis; `Restored.policy_params()` and `learner.act` are used as for
     the offline learners' checkpoints.
     """
-    ckpts = Checkpoints(Path(run_dir) / "checkpoints", read_only=True)
-    try:
-        saved = ckpts.epochs()
-        if not saved:
-            raise LearnerError(f"{run_dir} holds no checkpoints; train first with `mjx-tamp train tqc`")
-        episodes = saved[-1] if episodes is None else episodes
-        if episodes not in saved:
-            raise LearnerError(f"{run_dir} has no checkpoint after {episodes} episodes; saved: {saved}")
+    with saved_step(run_dir, episodes, "after {} episodes", "mjx-tamp train tqc") as (ckpts, episodes):
         meta = ckpts.read_meta(episodes)
         fields = {k: tuple(v) if isinstance(v, list) else v for k, v in meta["algo"].items() if k != "name"}
         config = TQCConfig(**fields)
@@ -63,6 +55,4 @@ def load_tqc_checkpoint(run_dir: str | Path, episodes: int | None = None) -> Res
         seeds = meta["seeds"]
         like = jax.eval_shape(jax.vmap(tqc.init), jax.random.split(jax.random.PRNGKey(0), seeds))
         state, _ = ckpts.restore(episodes, like)
-    finally:
-        ckpts.close()
     return Restored(TQCRun(config, seeds), tqc, state, episodes)

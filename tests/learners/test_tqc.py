@@ -155,5 +155,5 @@ def test_checkpoint_round_trip(tmp_path):
     assert jax.tree.leaves(params)[0].shape[0] == SEEDS
     assert load_tqc_checkpoint(tmp_path / "run", episodes=500).epoch == 500
     assert is_tqc_run(tmp_path / "run")
-    with pytest.raises(ValueError, match="no checkpoint after 700"):
+    with pytest.raises(ValueError, match="no checkpoint after 700 episodes"):
         load_tqc_checkpoint(tmp_path / "run", episodes=700)
