@@ -1,7 +1,7 @@
 import numpy as np
 import pytest
 
-from planners.geometry.arm_motion import plan_joint_path
+from planners.geometry.arm_motion import plan_joint_path, shortcut
 from planners.geometry.base_motion import diff_drive_path, is_diff_drive_feasible, plan_base_path
 from planners.geometry.collision import CollisionChecker, planning_model
 from planners.geometry.frames import make_T, rot_z
@@ -151,3 +151,15 @@ def test_push_motion_interpolates_within_the_action_scale():
     assert n == 80 and np.max(np.abs(np.diff(targets, axis=0))) <= MAX_DQ_RAD + 1e-12
     T = attached_target(make_T(np.array([0.1, 0.0, 0.7]), rot_z(0.3)), np.zeros(3), np.array([0.2, 0.1, 0.0]))
     np.testing.assert_allclose(T[:3, 3], [0.3, 0.1, 0.7])
+
+
+def test_shortcut_keeps_the_farthest_free_waypoints_and_checks_every_row():
+    def free(q):  # a disk of radius 0.5 at the origin
+        return float(np.hypot(*q)) >= 0.5
+
+    around = np.array([[-1.0, 0.0], [-1.0, 1.0], [0.0, 1.0], [1.0, 1.0], [1.0, 0.0]])
+    path = shortcut(free, around, 0.05)
+    assert all(free(q) for q in path) and np.abs(np.diff(path, axis=0)).max() <= 0.05 + 1e-12
+    kept = [w for w in around if np.isclose(path, w).all(axis=1).any()]
+    np.testing.assert_array_equal(kept, around[[0, 2, 4]])  # (-1, 1) and (1, 1) cut off; (0, 1) needed
+    assert shortcut(free, np.array([[-1.0, 0.0], [1.0, 0.0]]), 0.05) is None  # through the disk
