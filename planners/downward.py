@@ -7,8 +7,9 @@ outlasts its timeout by more than process start-up.
 
 The search is deterministic, so each process keeps the last `PLAN_CACHE_SIZE` solved or unsolvable
 answers by the hash of (search, domain, problem) text: the focused solver often poses the very same
-optimistic task again, within a problem and across problems of one scene family (74 % of the calls of
-40 one-block problems repeat an earlier text). Timeouts and errors are not kept.
+optimistic task again, within a problem and across problems of one scene family (with the solver's
+canonical object names, 78 % of the calls of 60 one-block problems repeat an earlier text). Timeouts
+and errors are not kept.
 """
 
 from __future__ import annotations
@@ -96,6 +97,7 @@ class _Translator:
 
 _TRANSLATOR = _Translator()
 atexit.register(_TRANSLATOR.close)
+_PLAN_CACHE: OrderedDict[bytes, TaskPlanResult] = OrderedDict()  # least recently used first
 
 
 def find_plan(domain_pddl: str, problem_pddl: str, timeout_s: float, search: tuple[str, ...] = DEFAULT_SEARCH) -> TaskPlanResult:
@@ -111,9 +113,6 @@ def find_plan(domain_pddl: str, problem_pddl: str, timeout_s: float, search: tup
         if len(_PLAN_CACHE) > PLAN_CACHE_SIZE:
             _PLAN_CACHE.popitem(last=False)
     return result
-
-
-_PLAN_CACHE: OrderedDict[bytes, TaskPlanResult] = OrderedDict()
 
 
 def _search(domain_pddl: str, problem_pddl: str, timeout_s: float, search: tuple[str, ...], start: float) -> TaskPlanResult:
