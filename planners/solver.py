@@ -280,7 +280,7 @@ def _canonical_names(init: list[Atom], costs: list[tuple[Atom, int]], objects: s
     """Stream-made object -> `v-<i>`, numbered in order of first appearance in the facts and costs.
 
     Solver counters give the same optimistic task other names from one problem to the next; named
-    by position it is the same text, so planners.downward answers it from its cache (82 % of the
+    by position it is the same text, so planners.downward answers it from its cache (78 % of the
     calls of 60 one-block problems, against 46 % under the counters' names)."""
     alias: dict[str, str] = {}
     taken = set(keep)
