@@ -2,7 +2,8 @@
 checkpoint of every seed evaluated on the same instances, against the scripted push.
 
 Writes exp1/success.csv (every checkpoint × seed), exp1/summary.csv (median and 90 % bootstrap CI over
-seeds per checkpoint), exp1/success_vs_epoch.png and exp1/results.json.
+seeds per checkpoint), exp1/success_vs_epoch.png and exp1/results.json. Configurations the workspace
+may not train and holds no evaluation of are listed under "missing".
 """
 
 from __future__ import annotations
@@ -12,18 +13,8 @@ import json
 import numpy as np
 
 from experiments.plots import band_plot
-from experiments.stages import Workspace, per_seed_rates, write_csv
+from experiments.stages import LEARNERS, Workspace, config_name, per_seed_rates, size_label, write_csv
 from experiments.stats import median_ci, median_ci_rows
-
-LEARNERS = (("bc-rnn", "IL"), ("bcq", "ORL"))
-
-
-def size_label(n: int) -> str:
-    return f"{n // 1000}k" if n >= 1000 and n % 1000 == 0 else str(n)
-
-
-def config_name(algo: str, n_demos: int) -> str:
-    return f"{dict(LEARNERS)[algo]}{size_label(n_demos)}"
 
 
 def chosen_epoch(evaluation) -> int:
@@ -38,16 +29,17 @@ def run(ws: Workspace) -> dict:
     out.mkdir(exist_ok=True)
     instances = ws.instances(1)
     scripted_rate = float(per_seed_rates(ws.scripted(instances)).mean())
-    collected = ws.demo_stats(max(s.demo_sizes))
-    results = {"scale": s.name, "instances": s.instances, "seeds": s.seeds, "configs": {},
-               "scripted_push_success": scripted_rate,
-               "collection_scripted_push_success": collected["scripted_success_rate"],
-               "transitions": {size_label(n): ws.demo_stats(n)["transitions"] for n in s.demo_sizes}}
-    rows, summary, panels = [], [], {label: {} for _, label in LEARNERS}
+    results = {"scale": s.name, "instances": s.instances, "seeds": s.seeds, "configs": {}, "missing": [],
+               "scripted_push_success": scripted_rate}
+    rows, summary, panels, sizes = [], [], {label: {} for _, label in LEARNERS}, set()
     for algo, label in LEARNERS:
         for n in s.demo_sizes:
             name = config_name(algo, n)
-            evaluation = ws.evaluation(ws.run(algo, n), instances)
+            evaluation = ws.learned(algo, n, instances)
+            if evaluation is None:
+                results["missing"].append(name)
+                continue
+            sizes.add(n)
             rates = per_seed_rates(evaluation)
             stats = median_ci_rows(rates, s.bootstrap)
             panels[label][name] = (evaluation.epochs, *stats.T)
@@ -64,11 +56,15 @@ def run(ws: Workspace) -> dict:
                 "final": median_ci(rates[-1], s.bootstrap),
                 "physics_failures": int(evaluation.failed.sum()),
             }
+    results["transitions"] = {size_label(n): ws.demo_stats(n)["transitions"] for n in sorted(sizes)}
+    baselines = {"scripted push (instances)": scripted_rate}
+    results["collection_scripted_push_success"] = None
+    if sizes:
+        collected = ws.demo_stats(max(sizes))["scripted_success_rate"]
+        results["collection_scripted_push_success"] = baselines["scripted push (collection)"] = collected
     write_csv(out / "success.csv", ("config", "algo", "demos", "epoch", "seed", "success_rate"), rows)
     write_csv(out / "summary.csv", ("config", "epoch", "median", "ci90_low", "ci90_high"), summary)
-    band_plot(out / "success_vs_epoch.png", panels,
-              {"scripted push (instances)": scripted_rate,
-               "scripted push (collection)": collected["scripted_success_rate"]},
-              xlabel="epoch", title=f"Experiment 1: dataset size ({s.name} scale; median, 90% CI over {s.seeds} seeds)")
+    band_plot(out / "success_vs_epoch.png", panels, baselines, xlabel="epoch",
+              title=f"Experiment 1: dataset size ({s.name} scale; median, 90% CI over {s.seeds} seeds)")
     (out / "results.json").write_text(json.dumps(results, indent=2) + "\n")
     return results

@@ -4,16 +4,17 @@ size, success vs environment transitions (median and interquartile range over se
 TQC's x is its environment interactions (episodes × horizon per seed); an offline policy's x is the
 number of transitions in its dataset, at the checkpoint Experiment 1 chose (best median success).
 Writes exp2/success.csv, exp2/success_vs_transitions.png and exp2/results.json (with the arm's
-contacts with the table and the objects during online training).
+contacts with the table and the objects during online training). Policies the workspace may not train
+and holds no evaluation of are listed under "missing" (and "tqc" is then None).
 """
 
 from __future__ import annotations
 
 import json
 
-from experiments.exp1 import chosen_epoch, config_name
+from experiments.exp1 import chosen_epoch
 from experiments.plots import band_plot
-from experiments.stages import Workspace, per_seed_rates, write_csv
+from experiments.stages import TQC, Workspace, config_name, per_seed_rates, write_csv
 from experiments.stats import quartiles
 
 
@@ -22,18 +23,20 @@ def run(ws: Workspace) -> dict:
     out = ws.root / "exp2"
     out.mkdir(exist_ok=True)
     instances = ws.instances(1)
-    tqc_dir = ws.tqc_run()
-    horizon = json.loads((tqc_dir / "config.json").read_text())["horizon"]
-    tqc = ws.evaluation(tqc_dir, instances)
-    tqc_rates = per_seed_rates(tqc)
-    x_tqc = [episodes * horizon for episodes in tqc.epochs]
-    rows = [("tqc", x, seed, rate) for c, x in enumerate(x_tqc) for seed, rate in enumerate(tqc_rates[c])]
-    tqc_q = quartiles(tqc_rates)
-    lines = {"TQC + HER (online)": (x_tqc, *tqc_q.T)}
-    offline = {}
+    rows, lines, offline, missing = [], {}, {}, []
+    online = ws.tqc(instances)
+    if online is None:
+        missing.append(TQC)
+        tqc_results = None
+    else:
+        rows, line, tqc_results = _tqc(*online, s.tqc_seeds)
+        lines["TQC + HER (online)"] = line
     for n in s.demo_sizes:
         name = config_name("bcq", n)
-        evaluation = ws.evaluation(ws.run("bcq", n), instances)
+        evaluation = ws.learned("bcq", n, instances)
+        if evaluation is None:
+            missing.append(name)
+            continue
         epoch = chosen_epoch(evaluation)
         rates = per_seed_rates(evaluation)[evaluation.epochs.index(epoch)]
         transitions = ws.demo_stats(n)["transitions"]
@@ -46,14 +49,23 @@ def run(ws: Workspace) -> dict:
     band_plot(out / "success_vs_transitions.png", {"push success vs environment transitions": lines},
               {"scripted push": scripted}, xlabel="environment transitions (per seed)",
               title=f"Experiment 2 ({s.name} scale; median and IQR over seeds)", log_x=True)
-    results = {
-        "scale": s.name, "scripted_push_success": scripted, "offline": offline,
-        "tqc": {"seeds": s.tqc_seeds, "interactions": x_tqc, "median": tqc_q[:, 0].tolist(),
-                "iqr": tqc_q[:, 1:].tolist(), "final_median": float(tqc_q[-1, 0]),
-                "best_median": float(tqc_q[:, 0].max()), "contacts": _arm_contacts(tqc_dir, s.tqc_seeds)},
-    }
+    results = {"scale": s.name, "scripted_push_success": scripted, "offline": offline, "tqc": tqc_results,
+               "missing": missing}
     (out / "results.json").write_text(json.dumps(results, indent=2) + "\n")
     return results
+
+
+def _tqc(evaluation, run_dir, seeds: int) -> tuple[list, tuple, dict]:
+    """CSV rows, plot line and results of TQC's checkpoints; x = interactions per seed."""
+    horizon = json.loads((run_dir / "config.json").read_text())["horizon"]
+    rates = per_seed_rates(evaluation)
+    x = [episodes * horizon for episodes in evaluation.epochs]
+    rows = [("tqc", xc, seed, rate) for c, xc in enumerate(x) for seed, rate in enumerate(rates[c])]
+    q = quartiles(rates)
+    results = {"seeds": seeds, "interactions": x, "median": q[:, 0].tolist(), "iqr": q[:, 1:].tolist(),
+               "final_median": float(q[-1, 0]), "best_median": float(q[:, 0].max()),
+               "contacts": _arm_contacts(run_dir, seeds)}
+    return rows, (x, *q.T), results
 
 
 def _arm_contacts(run_dir, seeds: int) -> dict[str, list[float]]:

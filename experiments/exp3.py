@@ -5,7 +5,8 @@ Experiment 1 chose.
 Push-skill success (the paper's Table I): every seed on the k-block evaluation instances (MJX),
 median ± 90 % bootstrap CI over seeds; the scripted push is one deterministic policy, so its interval
 resamples instances. Whole-task success: TAMP plans executed end to end with each push skill
-(experiments/whole_task.py). Writes exp3/table.csv, exp3/table.md and exp3/results.json.
+(experiments/whole_task.py). Writes exp3/table.csv, exp3/table.md and exp3/results.json. A learned
+policy the workspace may not train and holds no finished run of is left out and listed under "missing".
 """
 
 from __future__ import annotations
@@ -14,9 +15,9 @@ import json
 
 import numpy as np
 
-from experiments.exp1 import chosen_epoch, config_name
+from experiments.exp1 import chosen_epoch
 from experiments.scales import collect_workers
-from experiments.stages import Workspace, per_seed_rates, write_csv
+from experiments.stages import Workspace, config_name, per_seed_rates, write_csv
 from experiments.stats import median_ci
 from experiments.whole_task import run_problems
 
@@ -27,15 +28,19 @@ def run(ws: Workspace) -> dict:
     s = ws.scale
     out = ws.root / "exp3"
     out.mkdir(exist_ok=True)
-    runs = {}
+    runs, missing = {}, []
     for algo in LEARNED:
-        run_dir = ws.run(algo, s.exp3_demos)
-        runs[config_name(algo, s.exp3_demos)] = (run_dir, chosen_epoch(ws.evaluation(run_dir, ws.instances(1))))
+        name, run_dir = config_name(algo, s.exp3_demos), ws.trained(algo, s.exp3_demos)
+        if run_dir is None:
+            missing.append(name)
+            continue
+        runs[name] = (run_dir, chosen_epoch(ws.evaluation(run_dir, ws.instances(1))))
     skills = {"scripted": {"push": "scripted"}}
     for name, (run_dir, epoch) in runs.items():
         skills |= {f"{name}/seed{i}": {"push": str(run_dir), "epoch": epoch, "seed_index": i}
                    for i in range(min(s.whole_task_seeds, s.seeds))}
-    results = {"scale": s.name, "chosen_epochs": {n: e for n, (_, e) in runs.items()}, "objects": {}}
+    results = {"scale": s.name, "chosen_epochs": {n: e for n, (_, e) in runs.items()}, "objects": {},
+               "missing": missing}
     rows = []
     for k in s.objects:
         instances = ws.instances(k)

@@ -38,6 +38,12 @@ def write_report(root: Path) -> Path:
     return path
 
 
+def _missing(r: dict) -> str:
+    """A line naming the configurations left out of an experiment (not trained in this folder)."""
+    names = r.get("missing") or []
+    return f"\nNot trained in this folder (left out): {', '.join(names)}.\n" if names else ""
+
+
 def _pct(x) -> str:
     return f"{100 * x:.1f}"
 
@@ -48,10 +54,11 @@ def _ci(triple) -> str:
 
 
 def _exp1(r: dict) -> str:
-    base = r["scripted_push_success"]
+    base, collected = r["scripted_push_success"], r["collection_scripted_push_success"]
     lines = ["## Experiment 1 — dataset size\n",
              f"Scripted push on the evaluation instances: {_pct(base)} % (collection's executor: "
-             f"{_pct(r['collection_scripted_push_success'])} %; paper: {PAPER_SCRIPTED:.0f} %).\n",
+             f"{_pct(collected) if collected is not None else '—'} %; paper: {PAPER_SCRIPTED:.0f} %).\n"
+             + _missing(r),
              "| config | transitions (paper) | chosen epoch | success at chosen epoch | at epoch 500 | final | above scripted | ≥ 2× scripted at 500 |",
              "|---|---|---|---|---|---|---|---|"]
     for name, c in r["configs"].items():
@@ -71,24 +78,27 @@ def _exp1(r: dict) -> str:
 
 def _exp2(r: dict) -> str:
     t = r["tqc"]
-    contacts = ", ".join(f"{k} {sum(v):,.0f}" for k, v in t["contacts"].items())
+    online = (f"TQC + HER ({t['seeds']} seeds): median success {_pct(t['final_median'])} % after "
+              f"{t['interactions'][-1]:,} interactions per seed (best checkpoint {_pct(t['best_median'])} %); "
+              if t else "TQC + HER: not run; ")
     lines = ["## Experiment 2 — sample efficiency\n",
-             f"TQC + HER ({t['seeds']} seeds): median success {_pct(t['final_median'])} % after "
-             f"{t['interactions'][-1]:,} interactions per seed (best checkpoint {_pct(t['best_median'])} %); "
-             f"scripted push {_pct(r['scripted_push_success'])} %. Paper: TQC + HER never reached the 24 % scripted "
-             "baseline in 1M interactions.\n",
+             online + f"scripted push {_pct(r['scripted_push_success'])} %. Paper: TQC + HER never reached the 24 % "
+             "scripted baseline in 1M interactions.\n" + _missing(r),
              "| offline policy | dataset transitions | epoch | median success | IQR |", "|---|---|---|---|---|"]
     lines += [f"| {n} | {o['transitions']:,} | {o['epoch']} | {_pct(o['median'])} | "
               f"{_pct(o['iqr'][0])}–{_pct(o['iqr'][1])} |" for n, o in r["offline"].items()]
-    lines += ["", f"Arm contacts during online training (summed over seeds): {contacts}. TAMP demonstrations are "
-              "planned collision-free (the paper's safety argument).",
-              "Figure: `exp2/success_vs_transitions.png`; numbers: `exp2/success.csv`.\n"]
+    if t:
+        contacts = ", ".join(f"{k} {sum(v):,.0f}" for k, v in t["contacts"].items())
+        lines += ["", f"Arm contacts during online training (summed over seeds): {contacts}. TAMP demonstrations "
+                  "are planned collision-free (the paper's safety argument)."]
+    lines += ["", "Figure: `exp2/success_vs_transitions.png`; numbers: `exp2/success.csv`.\n"]
     return "\n".join(lines)
 
 
 def _exp3(r: dict) -> str:
     lines = ["## Experiment 3 — long horizon (push-skill success, the paper's Table I)\n",
-             "| objects | policy | push success, ours | paper | whole-task success | TAMP solved |", "|---|---|---|---|---|---|"]
+             _missing(r), "| objects | policy | push success, ours | paper | whole-task success | TAMP solved |",
+             "|---|---|---|---|---|---|"]
     for k, o in r["objects"].items():
         for name, triple in o["push_success"].items():
             key = "scripted" if name == "scripted" else ("ORL" if name.startswith("ORL") else "IL") + "1k"

@@ -18,11 +18,12 @@ EXPERIMENTS = {"exp1": exp1.run, "exp2": exp2.run, "exp3": exp3.run}
 
 
 def run_experiments(names: list[str], scale: str, out: str | Path, progress: bool = True,
-                    overrides: dict[str, str] | None = None) -> dict:
+                    overrides: dict[str, str] | None = None, runs: list[str] | None = None) -> dict:
     """Results of each experiment in `names` ("all" = every one) and the report's path; `overrides`
-    replace fields of the scale (experiments.scales.with_overrides)."""
+    replace fields of the scale (experiments.scales.with_overrides); `runs`: the configurations this
+    call may train (None: all; see experiments.stages)."""
     names = list(EXPERIMENTS) if "all" in names else names
-    ws = Workspace(out, with_overrides(SCALES[scale], overrides or {}), progress)
+    ws = Workspace(out, with_overrides(SCALES[scale], overrides or {}), progress, runs)
     results = {name: EXPERIMENTS[name](ws) for name in names}
     return {"results": results, "report": str(write_report(ws.root)), "out": str(ws.root)}
 
@@ -33,8 +34,15 @@ def main(argv=None) -> None:
     parser.add_argument("--scale", choices=sorted(SCALES), default="smoke")
     parser.add_argument("--out", required=True)
     parser.add_argument("--set", action="append", default=[], metavar="FIELD=JSON", help="override a scale field")
+    parser.add_argument("--runs", type=parse_runs, help="configurations this call may train, e.g. ORL100,TQC or none")
     args = parser.parse_args(argv)
-    print(run_experiments(args.experiments, args.scale, args.out, overrides=parse_sets(args.set))["report"])
+    print(run_experiments(args.experiments, args.scale, args.out, overrides=parse_sets(args.set),
+                          runs=args.runs)["report"])
+
+
+def parse_runs(text: str) -> list[str]:
+    """'IL100,ORL1k' → ['IL100', 'ORL1k']; 'none' → [] (assemble from what the folder holds)."""
+    return [] if text.strip() == "none" else [name.strip() for name in text.split(",") if name.strip()]
 
 
 def parse_sets(items: list[str]) -> dict[str, str]:

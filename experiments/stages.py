@@ -10,6 +10,11 @@ Layout of an experiment folder (one scale per folder):
     runs/<algo>_<N>/                training runs (config.json, losses.csv, checkpoints/)
     runs/tqc/                       the online baseline
     eval/<run>__<instances>.npz     success of every checkpoint × seed × instance (+ CSV/JSON beside)
+
+Trained configurations are named as in the paper (IL100, ORL1k, ..., TQC). A workspace may be told which
+of them this call may train (`runs`); every other one is used as far as the folder holds it: its
+finished run, or else its cached evaluations (e.g. `eval/` brought back from a GPU machine without the
+checkpoints). Data, instances and the scripted baseline are made whenever they are needed.
 """
 
 from __future__ import annotations
@@ -19,6 +24,7 @@ import json
 import os
 import shutil
 import time
+from collections.abc import Collection
 from contextlib import contextmanager
 from pathlib import Path
 
@@ -28,18 +34,45 @@ from experiments.scales import Scale, collect_workers
 from mjx_tamp.errors import MjxTampError
 
 EVAL_FIELDS = ("success", "final_success", "final_distance_m", "steps", "failed")
+LEARNERS = (("bc-rnn", "IL"), ("bcq", "ORL"))
+TQC = "TQC"
+
+
+def size_label(n: int) -> str:
+    return f"{n // 1000}k" if n >= 1000 and n % 1000 == 0 else str(n)
+
+
+def config_name(algo: str, n_demos: int) -> str:
+    """The paper's name of `algo` trained on `n_demos` demos: IL100, ORL1k, ..."""
+    return f"{dict(LEARNERS)[algo]}{size_label(n_demos)}"
+
+
+def config_names(scale: Scale) -> list[str]:
+    """Every trained configuration of the scale's experiments."""
+    sizes = sorted({*scale.demo_sizes, scale.exp3_demos})
+    return [config_name(algo, n) for algo, _ in LEARNERS for n in sizes] + [TQC]
 
 
 class Workspace:
-    """An experiment folder for one scale; every method returns its stage's output, making it if missing."""
+    """An experiment folder for one scale; every method returns its stage's output, making it if missing.
 
-    def __init__(self, root: str | Path, scale: Scale, progress: bool = True):
+    `runs`: the configurations (config_names) this call may train; None: all of them.
+    """
+
+    def __init__(self, root: str | Path, scale: Scale, progress: bool = True, runs: Collection[str] | None = None):
         self.root = Path(root)
         self.scale = scale
         self.progress = progress
+        if runs is not None and (unknown := set(runs) - set(config_names(scale))):
+            raise MjxTampError(f"no configuration {', '.join(sorted(unknown))} at scale {scale.name!r}; "
+                               f"its configurations: {', '.join(config_names(scale))}")
+        self.runs = None if runs is None else frozenset(runs)
         self.root.mkdir(parents=True, exist_ok=True)
         self._claim()
         _use_compilation_cache(self.root / ".jax_cache")
+
+    def may_train(self, name: str) -> bool:
+        return self.runs is None or name in self.runs
 
     @contextmanager
     def _timed(self, stage: str):
@@ -79,8 +112,11 @@ class Workspace:
         return path
 
     def demo_stats(self, n: int) -> dict:
-        self.demos(n)
-        return json.loads((self.root / "data" / f"demos_{n}.json").read_text())
+        """Collection statistics of the first `n` demos (kept when the HDF5 file is not)."""
+        path = self.root / "data" / f"demos_{n}.json"
+        if not path.exists():
+            self.demos(n)
+        return json.loads(path.read_text())
 
     def instances(self, n_objects: int, purpose: str = "eval") -> Path:
         """Push starts from `n_objects`-block TAMP problems; TQC trains on other problems ('train')."""
@@ -103,7 +139,7 @@ class Workspace:
         from learners import default_config, fit, with_overrides
 
         s = self.scale
-        out = self.root / "runs" / f"{algo}_{n_demos}"
+        out = self._run_dir(algo, n_demos)
         config = default_config(algo, str(self.demos(n_demos).resolve()), seeds=s.seeds, epochs=s.epochs,
                                 checkpoint_every=s.checkpoint_every, steps_per_epoch=s.steps_per_epoch)
         config = with_overrides(config, s.learner_overrides.get(algo, {}))
@@ -111,6 +147,37 @@ class Workspace:
             with self._timed(f"train {algo} {n_demos} demos"):
                 fit(config, out, progress=self.progress)
         return out
+
+    def trained(self, algo: str, n_demos: int) -> Path | None:
+        """The finished run of `algo` on `n_demos` demos: trained here if this call may, else only if the
+        folder holds it finished (None otherwise)."""
+        if self.may_train(config_name(algo, n_demos)) or _finished(self._run_dir(algo, n_demos), self.scale.epochs):
+            return self.run(algo, n_demos)
+        return None
+
+    def learned(self, algo: str, n_demos: int, instances_path: Path, epochs: list[int] | None = None):
+        """Every checkpoint (or `epochs`) × seed of `algo` on `n_demos` demos, on the instances: from its run
+        (Workspace.trained), else from the folder's cached evaluation; None when neither exists."""
+        run_dir = self.trained(algo, n_demos)
+        if run_dir is not None:
+            return self.evaluation(run_dir, instances_path, epochs)
+        return self._cached(f"{self._run_dir(algo, n_demos).name}__{instances_path.stem}", epochs)
+
+    def tqc(self, instances_path: Path):
+        """(evaluation of every TQC checkpoint on the instances, its run folder), from the run when this
+        call may train it or the folder holds it finished, else from the cached evaluation beside the
+        run's config.json and metrics.csv; None when neither exists."""
+        run_dir = self.root / "runs" / "tqc"
+        if self.may_train(TQC) or _finished(run_dir, self.scale.tqc_episodes):
+            run_dir = self.tqc_run()
+            return self.evaluation(run_dir, instances_path), run_dir
+        cached = self._cached(f"{run_dir.name}__{instances_path.stem}")
+        if cached is None or not (run_dir / "config.json").exists() or not (run_dir / "metrics.csv").exists():
+            return None
+        return cached, run_dir
+
+    def _run_dir(self, algo: str, n_demos: int) -> Path:
+        return self.root / "runs" / f"{algo}_{n_demos}"
 
     def tqc_run(self) -> Path:
         """Online TQC + HER from TAMP training starts (resumes an unfinished run)."""
@@ -154,7 +221,8 @@ class Workspace:
         with self._timed(f"evaluate {name}"):
             return self._store(name, evaluate_scripted(load_instances(instances_path)))
 
-    def _cached(self, name: str, epochs: list[int]):
+    def _cached(self, name: str, epochs: list[int] | None = None):
+        """The stored evaluation `name` at `epochs` (None: all it holds); None if it lacks any."""
         from mjx_tamp.evaluate.results import Evaluation
 
         path = self.root / "eval" / f"{name}.npz"
@@ -162,6 +230,7 @@ class Workspace:
             return None
         with np.load(path) as f:
             have = [int(e) for e in f["epochs"]]
+            epochs = have if epochs is None else epochs
             if not set(epochs) <= set(have):
                 return None
             idx = [have.index(e) for e in epochs]

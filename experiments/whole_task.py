@@ -21,12 +21,14 @@ _LIBRARIES: dict = {}
 
 def run_problems(path: Path, n_objects: int, problems: int, seed: int, budget_s: float,
                  skills: dict[str, dict], workers: int) -> list[dict]:
-    """Records of problems 0..problems-1 (from `path`, running the missing ones).
+    """Records of problems 0..problems-1 (from `path`, running the missing ones, and again the solved
+    ones that lack one of `skills`; the later record of a problem wins).
 
     skills: name → SkillLibrary fields (mjx_tamp.skills). A record holds `solved`, and per skill
     `task_success` (every block in the region) and `push_success` (the last push into the region)."""
     done = _read(path)
-    todo = [j for j in range(problems) if j not in done]
+    todo = [j for j in range(problems)
+            if j not in done or done[j]["solved"] and not set(skills) <= set(done[j]["skills"])]
     if todo:
         ctx = get_context("spawn")
         with ctx.Pool(max(1, min(workers, len(todo))), initializer=_init_worker, initargs=(skills,)) as pool, \

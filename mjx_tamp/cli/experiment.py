@@ -2,6 +2,10 @@
 
 Stages (collection, instances, training, evaluation, whole-task runs) resume from what DIR holds, so
 an interrupted sweep continues where it stopped. Writes per-experiment CSV/PNG/JSON and DIR/REPORT.md.
+
+`--runs` splits a sweep over calls or machines: each call trains only the named configurations, and
+every other one enters the results as far as DIR holds it (its finished run, or its evaluations in
+DIR/eval/, which may come from another machine without the checkpoints); `--runs none` only assembles.
 """
 
 from __future__ import annotations
@@ -21,16 +25,19 @@ def register(subparsers) -> None:
     p.add_argument("--set", action="append", default=[], metavar="FIELD=JSON",
                    help="override a field of the scale, e.g. --set epochs=500 --set 'demo_sizes=[100, 1000]' "
                         "(names: experiments/scales.py; recorded in DIR/scale.json)")
+    p.add_argument("--runs", metavar="NAMES",
+                   help="the configurations this call may train, comma-separated (IL100, ORL1k, ..., TQC), or none; "
+                        "default: all")
     p.add_argument("--no-progress", action="store_true", help="hide progress bars")
     add_json_flag(p)
     p.set_defaults(func=run)
 
 
 def run(args) -> int:
-    from experiments.run import parse_sets, run_experiments
+    from experiments.run import parse_runs, parse_sets, run_experiments
 
     outcome = run_experiments(args.experiments, args.scale, args.out, progress=not (args.no_progress or args.json),
-                              overrides=parse_sets(args.set))
+                              overrides=parse_sets(args.set), runs=None if args.runs is None else parse_runs(args.runs))
     emit(args, outcome, f"experiments {', '.join(outcome['results'])} at scale {args.scale} → {outcome['out']}\n"
                         f"report: {outcome['report']}")
     return 0

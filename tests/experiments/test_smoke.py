@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import csv
 import json
+import shutil
 
 import pytest
 
@@ -66,6 +67,29 @@ def test_a_finished_experiment_is_not_redone(smoke):
     stamps |= {p: p.stat().st_mtime_ns for p in (out / "data").glob("*.hdf5")}
     assert main(["experiment", "exp1", "exp3", "--scale", "smoke", "--out", str(out), "--no-progress"]) == 0
     assert {p: p.stat().st_mtime_ns for p in stamps} == stamps
+
+
+def test_results_assemble_from_evaluations_without_checkpoints(smoke, tmp_path):
+    out, s = smoke
+    copy = tmp_path / "brought_back"
+    shutil.copytree(out, copy, ignore=shutil.ignore_patterns("checkpoints", "resume", "collect", "*.hdf5", ".jax_cache"))
+    (copy / "eval" / f"bcq_{s.demo_sizes[-1]}__eval_1obj.npz").unlink()
+    assert main(["experiment", "exp1", "exp2", "--scale", "smoke", "--runs", "none", "--out", str(copy),
+                 "--no-progress"]) == 0
+    full, part = (json.loads((d / "exp1" / "results.json").read_text()) for d in (out, copy))
+    missing = f"ORL{s.demo_sizes[-1]}"
+    assert part["missing"] == [missing] and full["missing"] == []
+    assert part["configs"] == {name: c for name, c in full["configs"].items() if name != missing}
+    full, part = (json.loads((d / "exp2" / "results.json").read_text()) for d in (out, copy))
+    assert part["tqc"] == full["tqc"] and part["missing"] == [missing]
+    assert not (copy / "data" / f"demos_{s.demo_sizes[0]}.hdf5").exists()  # nothing was collected again
+    assert f"left out): {missing}" in (copy / "REPORT.md").read_text()
+
+
+def test_unknown_run_names_are_refused(smoke, capsys):
+    out, _ = smoke
+    assert main(["experiment", "exp1", "--scale", "smoke", "--runs", "IL7", "--out", str(out)]) == 2
+    assert "no configuration IL7" in capsys.readouterr().err
 
 
 def test_a_folder_keeps_its_scale(smoke, capsys):
