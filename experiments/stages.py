@@ -161,17 +161,16 @@ class Workspace:
         run_dir = self.trained(algo, n_demos)
         if run_dir is not None:
             return self.evaluation(run_dir, instances_path, epochs)
-        return self._cached(f"{self._run_dir(algo, n_demos).name}__{instances_path.stem}", epochs)
+        return self._cached(_eval_name(self._run_dir(algo, n_demos), instances_path), epochs)
 
     def tqc(self, instances_path: Path):
         """(evaluation of every TQC checkpoint on the instances, its run folder), from the run when this
         call may train it or the folder holds it finished, else from the cached evaluation beside the
         run's config.json and metrics.csv; None when neither exists."""
-        run_dir = self.root / "runs" / "tqc"
+        run_dir = self._tqc_dir
         if self.may_train(TQC) or _finished(run_dir, self.scale.tqc_episodes):
-            run_dir = self.tqc_run()
-            return self.evaluation(run_dir, instances_path), run_dir
-        cached = self._cached(f"{run_dir.name}__{instances_path.stem}")
+            return self.evaluation(self.tqc_run(), instances_path), run_dir
+        cached = self._cached(_eval_name(run_dir, instances_path))
         if cached is None or not (run_dir / "config.json").exists() or not (run_dir / "metrics.csv").exists():
             return None
         return cached, run_dir
@@ -179,13 +178,17 @@ class Workspace:
     def _run_dir(self, algo: str, n_demos: int) -> Path:
         return self.root / "runs" / f"{algo}_{n_demos}"
 
+    @property
+    def _tqc_dir(self) -> Path:
+        return self.root / "runs" / "tqc"
+
     def tqc_run(self) -> Path:
         """Online TQC + HER from TAMP training starts (resumes an unfinished run)."""
         from mjx_tamp.online.config import OnlineConfig, with_overrides
         from mjx_tamp.online.train import train_online
 
         s = self.scale
-        out = self.root / "runs" / "tqc"
+        out = self._tqc_dir
         fields = {"seeds": str(s.tqc_seeds), "episodes": str(s.tqc_episodes),
                   "checkpoint_every": str(s.tqc_checkpoint_every)}
         config = with_overrides(OnlineConfig(instances=str(self.instances(1, "train").resolve())),
@@ -202,7 +205,7 @@ class Workspace:
         from mjx_tamp.evaluate.run import checkpoint_epochs, evaluate_run
 
         wanted = checkpoint_epochs(run_dir) if epochs is None else list(epochs)
-        name = f"{run_dir.name}__{instances_path.stem}"
+        name = _eval_name(run_dir, instances_path)
         cached = self._cached(name, wanted)
         if cached is not None:
             return cached
@@ -244,6 +247,11 @@ class Workspace:
                  **{k: getattr(evaluation, k) for k in EVAL_FIELDS})
         os.replace(tmp, out / f"{name}.npz")
         return evaluation
+
+
+def _eval_name(run_dir: Path, instances_path: Path) -> str:
+    """The name under eval/ of `run_dir`'s evaluation on the instances."""
+    return f"{run_dir.name}__{instances_path.stem}"
 
 
 def per_seed_rates(evaluation) -> np.ndarray:
