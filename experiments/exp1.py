@@ -56,12 +56,12 @@ def run(ws: Workspace) -> dict:
                 "final": median_ci(rates[-1], s.bootstrap),
                 "physics_failures": int(evaluation.failed.sum()),
             }
-    results["transitions"] = {size_label(n): ws.demo_stats(n)["transitions"] for n in sorted(sizes)}
+    datasets = {n: ws.demo_stats(n) for n in sorted(sizes)}
+    results["transitions"] = {size_label(n): d["transitions"] for n, d in datasets.items()}
+    results["collection_scripted_push_success"] = datasets[max(sizes)]["scripted_success_rate"] if sizes else None
     baselines = {"scripted push (instances)": scripted_rate}
-    results["collection_scripted_push_success"] = None
     if sizes:
-        collected = ws.demo_stats(max(sizes))["scripted_success_rate"]
-        results["collection_scripted_push_success"] = baselines["scripted push (collection)"] = collected
+        baselines["scripted push (collection)"] = results["collection_scripted_push_success"]
     write_csv(out / "success.csv", ("config", "algo", "demos", "epoch", "seed", "success_rate"), rows)
     write_csv(out / "summary.csv", ("config", "epoch", "median", "ci90_low", "ci90_high"), summary)
     band_plot(out / "success_vs_epoch.png", panels, baselines, xlabel="epoch",
