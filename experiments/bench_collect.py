@@ -61,6 +61,7 @@ def run_collect(repo: Path, backend: str, workers: int, demos: int, seed: int, m
         "cpu_s_per_problem": cpu_s / record["problems"], "cpu_s_per_demo": cpu_s / record["demos"],
         "solve_rate": record["solve_rate"], "scripted_success_rate": record["scripted_success_rate"],
         "discarded": record["discarded"], "diverged": record.get("diverged", 0),
+        "off_table": record.get("off_table", 0),
         "transitions": record["transitions"], "transitions_first": _transitions(out / "demos.hdf5"),
         "collector_cpu_s": record.get("collector_cpu_s"),
         "collector_peak_rss_mb": record.get("collector_peak_rss_mb"), "any_process_peak_rss_mb": usage.ru_maxrss / 1024,

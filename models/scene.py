@@ -56,6 +56,13 @@ class TableSpec:
     size_xy: tuple[float, float]
     top_z: float
 
+    def supports(self, p_world) -> bool:
+        """True when a block centre at `p_world` [m] is above the top and over the table (the scene has
+        no floor for blocks: one pushed off the edge falls for ever)."""
+        p = np.asarray(p_world, dtype=float)
+        half = 0.5 * np.asarray(self.size_xy)
+        return bool(p[2] >= self.top_z and np.all(np.abs(p[:2] - np.asarray(self.center_xy)) <= half))
+
 
 @dataclass(frozen=True)
 class RegionSpec:

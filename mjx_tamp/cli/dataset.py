@@ -28,6 +28,7 @@ def run_check(args) -> int:
         dataset = load_dataset(DataConfig(path=args.file))
         with h5py.File(args.file, "r") as f:
             lengths = {name: int(g.attrs["num_samples"]) for name, g in f["data"].items()}
+            problems += _off_table(f)
         demos, transitions = len(lengths), sum(lengths.values())
         problems += [f"{name} has {n} steps (over {MAX_STEPS})" for name, n in lengths.items() if n > MAX_STEPS]
         del dataset
@@ -38,3 +39,24 @@ def run_check(args) -> int:
              else "broken: " + "; ".join(problems))
     emit(args, record, human)
     return 0 if not problems else BROKEN_EXIT
+
+
+def _off_table(f) -> list[str]:
+    """Demos whose block centre goes below the table top of the file's scene (env_args); such a block
+    fell off the table (collections before the off-table check kept them). Files without a scene are
+    not checked."""
+    import json
+
+    import numpy as np
+
+    top_z = json.loads(f["data"].attrs.get("env_args", "{}")).get("env_kwargs", {}).get("scene", {}).get("table_top_z_m")
+    if top_z is None:
+        return []
+    found = []
+    for name, g in f["data"].items():
+        below = np.flatnonzero(g["obs/object_pos"][:, 2] < top_z)
+        if below.size:
+            z = float(g["obs/object_pos"][below[0], 2])
+            found.append(f"{name}: from step {below[0]} the block is below the table top ({z:.3f} m < {top_z} m): "
+                         "it fell off the table; collect again to drop it")
+    return found

@@ -7,7 +7,7 @@ push itself runs on the chosen backend (push.py):
 - `mjx`: in this process, in padded batches of `mjx_batch` pushes on MJX (mjx_push.py, one compiled
   program), on a device thread while the workers go on solving.
 Each finished problem is written as its own small file `parts/<k>.npz` (parts.py), whatever its
-outcome (a demo, unsolved, discarded), so a collector killed at any moment (SIGKILL included)
+outcome (a demo, unsolved, discarded, pushed off the table), so a collector killed at any moment (SIGKILL included)
 resumes where it stopped and never loses or repeats a demo. The dataset `demos.hdf5` is then built
 from the first `demos` successful problems in k order, and collection stops only once every problem
 before them has finished, so the same seed and settings give the same dataset whatever the number of
@@ -228,6 +228,7 @@ def _merge(out: Path, config: CollectConfig, elapsed_s: float) -> dict:
             "problems": len(statuses), "solve_rate": sum(s != "unsolved" for s in statuses) / len(statuses),
             "scripted_success_rate": float(np.mean(scripted)) if scripted else 0.0,
             "discarded": statuses.count("discarded"), "diverged": statuses.count("diverged"),
+            "off_table": statuses.count("off_table"),
             "collector_peak_rss_mb": peak_resident_mb(), "collector_cpu_s": time.process_time()}
 
 

@@ -60,14 +60,17 @@ def run_push_mujoco(scene: Scene, start: PushStart) -> PushRecord:
 
 
 def part_fields(scene: Scene, start: PushStart, record: PushRecord) -> dict:
-    """A part's fields for a recorded push: status ('demo', 'discarded' by demo.finalize, or
-    'diverged'), raw_steps, scripted_success, tamp_goal and the episode arrays as ep_<key>."""
+    """A part's fields for a recorded push: status ('demo', 'discarded' by demo.finalize, 'diverged',
+    or 'off_table': the block ended off the table, pushed off by this push or by an earlier one of the
+    plan), raw_steps, scripted_success, tamp_goal and the episode arrays as ep_<key>."""
     outcome = PushOutcome.measure(scene, start.obj, start.p_world_goal, record.p_world_final,
                                   start.qpos, start.ctrl, len(start.actions))
     fields = {"raw_steps": len(start.actions), "tamp_goal": start.p_world_goal,
               "scripted_success": outcome.success and not record.diverged}
     if record.diverged:
         return fields | {"status": "diverged"}
+    if not scene.table.supports(record.p_world_final):
+        return fields | {"status": "off_table"}
     episode = finalize(record.obs, start.actions, record.states)
     if episode is None:
         return fields | {"status": "discarded"}

@@ -89,3 +89,15 @@ def test_dataset_check_accepts_the_collection_and_rejects_a_broken_file(referenc
     capsys.readouterr()
     assert main(["dataset", "check", str(broken), "--json"]) == 1
     assert "demo_0" in capsys.readouterr().out
+
+
+def test_dataset_check_rejects_a_block_below_the_table_top(reference_run, tmp_path, capsys):
+    out, _ = reference_run
+    fallen = tmp_path / "fallen.hdf5"
+    with h5py.File(out / "demos.hdf5", "r") as src, h5py.File(fallen, "w") as dst:
+        src.copy("data", dst)
+        src.copy("mask", dst)
+        dst["data/demo_1/obs/object_pos"][3:, 2] = -2.0
+    capsys.readouterr()
+    assert main(["dataset", "check", str(fallen)]) == 1
+    assert "demo_1: from step 3 the block is below the table top" in capsys.readouterr().out

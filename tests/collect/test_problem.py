@@ -1,5 +1,5 @@
 """A problem's outcome depends on its seed alone: not on the interpreter's hash seed, and a worker's
-memory does not grow with the problems it has done."""
+memory does not grow with the problems it has done; a push whose block fell off the table is no demo."""
 
 import os
 import subprocess
@@ -32,3 +32,17 @@ def test_worker_memory_does_not_grow_with_the_problems_it_solves():
     rss_mb = [float(line) for line in _python(code).split()]
     assert len(rss_mb) == 12
     assert max(rss_mb[3:]) - rss_mb[2] < 20.0, rss_mb
+
+
+def test_a_push_whose_block_fell_off_the_table_is_not_a_demo():
+    # problem 8 of seed 0: the plan's third push sends the block off the table; its final push then
+    # starts from a block falling for ever (the scene has no floor for blocks), kept as demo_7 before
+    from mjx_tamp.collect.problem import prepare
+    from mjx_tamp.collect.push import part_fields, run_push_mujoco
+
+    p = prepare(1, 0, 8, 30.0)
+    record = run_push_mujoco(p.scene, p.start)
+    assert not p.scene.table.supports(record.p_world_final)
+    fields = part_fields(p.scene, p.start, record)
+    assert fields["status"] == "off_table" and not fields["scripted_success"]
+    assert not any(key.startswith("ep_") for key in fields)

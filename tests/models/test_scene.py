@@ -70,3 +70,12 @@ def test_placements_are_seeded_separated_and_goals_in_region():
 def test_impossible_requests_raise_clear_errors(config, message):
     with pytest.raises(SceneError, match=message):
         build_scene(config)
+
+
+def test_the_table_supports_blocks_above_its_top_and_inside_its_footprint():
+    scene = build_scene(SceneConfig(seed=0))
+    table, block = scene.table, scene.objects[0]
+    assert table.supports(block.p_world_init) and table.supports(block.p_world_goal)
+    x_edge = table.center_xy[0] + 0.5 * table.size_xy[0]
+    assert not table.supports((x_edge + 0.01, table.center_xy[1], table.top_z + 0.05))  # beyond the edge
+    assert not table.supports((table.center_xy[0], table.center_xy[1], table.top_z - 0.01))  # fallen through
