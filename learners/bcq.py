@@ -6,6 +6,8 @@ A conditional VAE models the data's actions; a perturbation actor shifts its sam
 robomimic's order: VAE step, critic step (targets from the updated VAE and the target actor), actor
 step against the updated first critic, then Polyak updates of the target critic and actor.
 Acting picks, among `num_action_samples_act` perturbed proposals, the one the first critic rates best.
+`value_bounds` (off by default, as in the paper) bounds every critic's output, which stops the late
+divergence that unbounded critics show in some seeds of long runs (experiments/BENCHMARKS.md).
 """
 
 from __future__ import annotations
@@ -19,6 +21,7 @@ import optax
 from flax import struct
 
 from learners import schema
+from learners.errors import LearnerError
 from learners.learner import Learner, Spec
 from learners.nets import MLP
 from learners.normalize import NormStats
@@ -48,6 +51,13 @@ class BCQConfig:
     actor_lr: float = 1e-3
     num_action_samples: int = 10       # proposals per next state for the critic target
     num_action_samples_act: int = 100  # proposals per state when acting
+    value_bounds: tuple[float, float] | None = None  # robomimic's critic.value_bounds: Q = tanh-squashed
+                                                     # into [low, high]; None (the paper's) leaves it free
+
+    def __post_init__(self):
+        if self.value_bounds is not None and not (len(self.value_bounds) == 2 and self.value_bounds[0] < self.value_bounds[1]):
+            raise LearnerError(f"value_bounds must be [low, high] with low < high, got {list(self.value_bounds)}; "
+                               "for rewards in [r_min, r_max] the returns lie in [r_min, r_max] / (1 - discount)")
 
 
 @struct.dataclass
@@ -91,7 +101,11 @@ def make(config: BCQConfig, action_dim: int = schema.ACTION_DIM) -> Learner:
         return obs, goal, perturb(actor_params, obs, goal, decode(vae, obs, goal, key))
 
     def q_value(critic_params, obs, goal, actions):
-        return critic.apply(critic_params, cat(obs, actions, goal))[..., 0]
+        q = critic.apply(critic_params, cat(obs, actions, goal))[..., 0]
+        if config.value_bounds is None:
+            return q
+        low, high = config.value_bounds
+        return 0.5 * (high + low) + 0.5 * (high - low) * jnp.tanh(q)
 
     def q_values(critic_params, obs, goal, actions):
         """Q-values of the whole ensemble, (E, *B)."""

@@ -106,7 +106,12 @@ def _coerce(name: str, hint, value):
         return tuple(value)
     if hint is float and isinstance(value, (int, float)) and not isinstance(value, bool):
         return float(value)
-    allowed = typing.get_args(hint) if isinstance(hint, types.UnionType) else (hint,)
-    if any(isinstance(value, t) and not (t is int and isinstance(value, bool)) for t in allowed):
+    if isinstance(hint, types.UnionType):
+        for arm in typing.get_args(hint):
+            try:
+                return _coerce(name, arm, value)
+            except LearnerError:
+                pass
+    elif isinstance(value, typing.get_origin(hint) or hint) and not (hint is int and isinstance(value, bool)):
         return value
     raise LearnerError(f"{name} = {value!r} is not of type {hint}")

@@ -5,7 +5,7 @@ from __future__ import annotations
 import jax
 import numpy as np
 
-from learners import load_dataset, make_learner
+from learners import load_dataset, make_learner, with_overrides
 from learners.synthetic import GRIPPER
 
 from tests.learners.tiny import tiny_config, train_epochs
@@ -38,3 +38,13 @@ def test_q_values_finite_and_actions_in_data_support(toy_path):
         assert np.abs(actions[:, 6] - GRIPPER).max() < 0.2  # the data's constant gripper command
         # The data is deterministic, so its support at a state is that state's action.
         assert np.abs(actions - data_actions[np.asarray(rows)]).mean() < 0.1
+
+
+def test_value_bounds_hold_the_critics_inside_them(toy_path):
+    # toy rewards lie in [0, 1]; unbounded, this critic's estimates are 0.18-0.33 over these 5 epochs
+    # (the returns reach 1 / (1 - discount)), so only the squashing keeps Q inside [1, 1.5]
+    config = with_overrides(tiny_config("bcq", toy_path, seeds=1), {"algo.value_bounds": "[1.0, 1.5]"})
+    _, metrics = train_epochs(config, load_dataset(config.data), epochs=5)
+    for name in ("train/q_mean", "valid/q_mean"):
+        q = np.asarray(metrics[name])
+        assert ((q > 1.0) & (q < 1.5)).all(), (name, q)

@@ -41,3 +41,14 @@ def test_overrides_are_typed():
             with_overrides(default_config("bcq", "d.h5"), bad)
     with pytest.raises(LearnerError, match="unknown algorithm"):
         default_config("tqc", "d.h5")
+
+
+def test_bcq_value_bounds_are_optional_and_checked():
+    base = default_config("bcq", "d.h5")
+    assert base.algo.value_bounds is None
+    bounded = with_overrides(base, {"algo.value_bounds": "[-200, 0]"})
+    assert bounded.algo.value_bounds == (-200, 0) and from_json(to_json(bounded)) == bounded
+    assert with_overrides(bounded, {"algo.value_bounds": "null"}).algo.value_bounds is None
+    for bad in ("[0, -200]", "[1]", '"high"'):
+        with pytest.raises(LearnerError, match="value_bounds"):
+            with_overrides(base, {"algo.value_bounds": bad})
