@@ -55,7 +55,8 @@ class BCQConfig:
                                                      # into [low, high]; None (the paper's) leaves it free
 
     def __post_init__(self):
-        if self.value_bounds is not None and not (len(self.value_bounds) == 2 and self.value_bounds[0] < self.value_bounds[1]):
+        bounds = self.value_bounds
+        if bounds is not None and not (len(bounds) == 2 and bounds[0] < bounds[1]):
             raise LearnerError(f"value_bounds must be [low, high] with low < high, got {list(self.value_bounds)}; "
                                "for rewards in [r_min, r_max] the returns lie in [r_min, r_max] / (1 - discount)")
 

@@ -86,7 +86,7 @@ def load_dataset(config: DataConfig, next_obs: bool = True) -> Dataset:
         f = h5py.File(config.path, "r")
     except OSError as err:
         raise LearnerError(f"cannot open dataset {config.path!r} as HDF5 ({err}); "
-                           "pass a robomimic-format file with --data") from err
+                           "pass a robomimic-format HDF5 file, such as the demos.hdf5 of mjx-tamp collect") from err
     with f:
         reader = _Reader(f, config, next_obs)
         train = reader.mask(config.train_filter)

@@ -49,7 +49,8 @@ def _off_table(f) -> list[str]:
 
     import numpy as np
 
-    top_z = json.loads(f["data"].attrs.get("env_args", "{}")).get("env_kwargs", {}).get("scene", {}).get("table_top_z_m")
+    scene = json.loads(f["data"].attrs.get("env_args", "{}")).get("env_kwargs", {}).get("scene", {})
+    top_z = scene.get("table_top_z_m")
     if top_z is None:
         return []
     found = []
