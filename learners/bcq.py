@@ -6,8 +6,8 @@ A conditional VAE models the data's actions; a perturbation actor shifts its sam
 robomimic's order: VAE step, critic step (targets from the updated VAE and the target actor), actor
 step against the updated first critic, then Polyak updates of the target critic and actor.
 Acting picks, among `num_action_samples_act` perturbed proposals, the one the first critic rates best.
-`value_bounds` (off by default, as in the paper) bounds every critic's output, which stops the late
-divergence that unbounded critics show in some seeds of long runs (experiments/BENCHMARKS.md).
+`value_bounds` (robomimic's option, off by default as in the paper) bounds every critic's output; the
+late divergence of unbounded critics in some seeds of long runs is in experiments/BENCHMARKS.md.
 """
 
 from __future__ import annotations
@@ -57,7 +57,7 @@ class BCQConfig:
     def __post_init__(self):
         bounds = self.value_bounds
         if bounds is not None and not (len(bounds) == 2 and bounds[0] < bounds[1]):
-            raise LearnerError(f"value_bounds must be [low, high] with low < high, got {list(self.value_bounds)}; "
+            raise LearnerError(f"value_bounds must be [low, high] with low < high, got {list(bounds)}; "
                                "for rewards in [r_min, r_max] the returns lie in [r_min, r_max] / (1 - discount)")
 
 

@@ -7,8 +7,8 @@ push itself runs on the chosen backend (push.py):
 - `mjx`: in this process, in padded batches of `mjx_batch` pushes on MJX (mjx_push.py, one compiled
   program), on a device thread while the workers go on solving.
 Each finished problem is written as its own small file `parts/<k>.npz` (parts.py), whatever its
-outcome (a demo, unsolved, discarded, pushed off the table), so a collector killed at any moment (SIGKILL included)
-resumes where it stopped and never loses or repeats a demo. The dataset `demos.hdf5` is then built
+outcome (a demo, unsolved, discarded, pushed off the table), so a collector killed at any moment
+(SIGKILL included) resumes where it stopped and never loses or repeats a demo. The dataset `demos.hdf5` is then built
 from the first `demos` successful problems in k order, and collection stops only once every problem
 before them has finished, so the same seed and settings give the same dataset whatever the number of
 workers or interruptions.
