@@ -3,8 +3,8 @@
 For each seeded problem: solve it (unsolved problems are excluded), execute the plan with the
 scripted skills, and keep the state right after `align` before the final push into the region, the
 push's goal and the scripted push's actions. Pushes longer than the horizon are excluded (the paper's
-200-step limit), and so are starts where the gripper is not beside the block (an earlier open-loop push
-in the same plan left the block away from where the plan expected it).
+200-step limit), and so are starts where the block is off the table or the gripper is not beside it
+(an earlier open-loop push in the same plan left the block away from where the plan expected it).
 """
 
 from __future__ import annotations
@@ -46,7 +46,8 @@ def tamp_instances(n: int, n_objects: int = 1, seed: int = 0, budget_s: float = 
     objects = {r[5] for r in rows}
     if len(objects) != 1:
         raise RuntimeError(f"pushes of different objects {sorted(objects)} in one instance set")
-    count = {reason: sum(o == reason for o in outcomes) for reason in ("unsolved", "too_long", "misaligned")}
+    reasons = ("unsolved", "too_long", "off_table", "misaligned")
+    count = {reason: sum(o == reason for o in outcomes) for reason in reasons}
     return EvalInstances(
         qpos=np.stack([r[0] for r in rows]), ctrl=np.stack([r[1] for r in rows]),
         p_world_goal=np.stack([r[2] for r in rows]), scripted_actions=np.stack([r[3] for r in rows]),
@@ -55,7 +56,7 @@ def tamp_instances(n: int, n_objects: int = 1, seed: int = 0, budget_s: float = 
         object_index=objects.pop(),
         source=f"tamp_instances(n={n}, objects={n_objects}, seed={seed}, budget={budget_s}): "
                f"{len(outcomes)} problems, {count['unsolved']} not solved, {count['too_long']} pushes over {horizon} steps, "
-               f"{count['misaligned']} misaligned starts",
+               f"{count['off_table']} blocks off the table, {count['misaligned']} misaligned starts",
     )
 
 
@@ -70,7 +71,8 @@ def _pool(workers: int):
 
 
 def _instance_row(args) -> tuple | str:
-    """One problem's instance row, or why it has none: 'unsolved', 'no_push', 'too_long', 'misaligned'."""
+    """One problem's instance row, or why it has none: 'unsolved', 'no_push', 'too_long', 'off_table',
+    'misaligned'."""
     n_objects, scene_seed, budget_s, horizon = args
     from planners import build_problem, solve
     from planners.tiago.executor import Executor
@@ -95,16 +97,20 @@ def _instance_row(args) -> tuple | str:
     actions = np.clip(np.diff(request.planned_targets, axis=0) / task.MAX_DQ_RAD, -1.0, 1.0)
     if len(actions) > horizon:
         return "too_long"
-    if _ee_to_object_m(scene, push.qpos_start, push.obj) > ALIGNED_M:
+    p_world_ee, p_world_obj = _start_positions(scene, push.qpos_start, push.obj)
+    if not scene.table.supports(p_world_obj):
+        return "off_table"
+    if np.linalg.norm(p_world_ee[:2] - p_world_obj[:2]) > ALIGNED_M:
         return "misaligned"
     padded = np.zeros((horizon, task.ACTION_DIM))
     padded[: len(actions)] = actions
     return (push.qpos_start, push.ctrl_start, push.p_world_goal, padded, len(actions), int(push.obj.split("_")[1]))
 
 
-def _ee_to_object_m(scene, qpos: np.ndarray, obj: str) -> float:
+def _start_positions(scene, qpos: np.ndarray, obj: str) -> tuple[np.ndarray, np.ndarray]:
+    """World positions [m] of the ee site and of block `obj` at `qpos`."""
     model = scene.model()
     data = mujoco.MjData(model)
     data.qpos[:] = qpos
     mujoco.mj_kinematics(model, data)
-    return float(np.linalg.norm(data.site(EE_SITE).xpos[:2] - data.body(obj).xpos[:2]))
+    return data.site(EE_SITE).xpos.copy(), data.body(obj).xpos.copy()

@@ -3,7 +3,7 @@ import numpy as np
 
 from models.robot import EE_SITE
 from mjx_tamp.evaluate.instances import load_instances
-from mjx_tamp.evaluate.tamp_instances import tamp_instances
+from mjx_tamp.evaluate.tamp_instances import _instance_row, tamp_instances
 
 
 def test_instances_start_after_align_with_the_gripper_at_the_object(tmp_path):
@@ -22,3 +22,8 @@ def test_instances_start_after_align_with_the_gripper_at_the_object(tmp_path):
         assert instances.scene().region.contains_xy(goal[:2])
     loaded = load_instances(instances.save(tmp_path / "tamp.npz"))
     np.testing.assert_array_equal(loaded.scripted_actions, instances.scripted_actions)
+
+
+def test_a_start_whose_block_fell_off_the_table_is_no_instance():
+    # scene seed 8 (problem 8 of set 0): an earlier push of the plan sends the block off the table
+    assert _instance_row((1, 8, 30.0, 200)) == "off_table"
