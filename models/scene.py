@@ -59,9 +59,7 @@ class TableSpec:
     def supports(self, p_world) -> bool:
         """True when a block centre at `p_world` [m] is above the top and over the table (the scene has
         no floor for blocks: one pushed off the edge falls for ever)."""
-        p = np.asarray(p_world, dtype=float)
-        half = 0.5 * np.asarray(self.size_xy)
-        return bool(p[2] >= self.top_z and np.all(np.abs(p[:2] - np.asarray(self.center_xy)) <= half))
+        return bool(p_world[2] >= self.top_z and _inside_xy(self.center_xy, self.size_xy, p_world[:2]))
 
 
 @dataclass(frozen=True)
@@ -71,8 +69,12 @@ class RegionSpec:
 
     def contains_xy(self, p_xy, size_xy=(0.0, 0.0)) -> bool:
         """True when a footprint of `size_xy` centred at `p_xy` lies wholly inside the region."""
-        half = 0.5 * (np.asarray(self.size_xy) - np.asarray(size_xy))
-        return bool(np.all(np.abs(np.asarray(p_xy) - np.asarray(self.center_xy)) <= half))
+        return _inside_xy(self.center_xy, np.asarray(self.size_xy) - np.asarray(size_xy), p_xy)
+
+
+def _inside_xy(center_xy, size_xy, p_xy) -> bool:
+    """True when `p_xy` lies in the rectangle of `size_xy` centred at `center_xy` (edges included)."""
+    return bool(np.all(np.abs(np.asarray(p_xy) - np.asarray(center_xy)) <= 0.5 * np.asarray(size_xy)))
 
 
 @dataclass(frozen=True)

@@ -55,9 +55,9 @@ def _off_table(f) -> list[str]:
         return []
     found = []
     for name, g in f["data"].items():
-        below = np.flatnonzero(g["obs/object_pos"][:, 2] < top_z)
+        z = g["obs/object_pos"][:, 2]
+        below = np.flatnonzero(z < top_z)
         if below.size:
-            z = float(g["obs/object_pos"][below[0], 2])
-            found.append(f"{name}: from step {below[0]} the block is below the table top ({z:.3f} m < {top_z} m): "
-                         "it fell off the table; collect again to drop it")
+            found.append(f"{name}: from step {below[0]} the block is below the table top "
+                         f"({z[below[0]]:.3f} m < {top_z} m): it fell off the table; collect again to drop it")
     return found
