@@ -6,7 +6,9 @@ Push-skill success (the paper's Table I): every seed on the k-block evaluation i
 median ± 90 % bootstrap CI over seeds; the scripted push is one deterministic policy, so its interval
 resamples instances. Whole-task success: TAMP plans executed end to end with each push skill
 (experiments/whole_task.py). Writes exp3/table.csv, exp3/table.md and exp3/results.json. A learned
-policy the workspace may not train and holds no finished run of is left out and listed under "missing".
+policy the workspace may not train is taken from its finished run, else from its cached evaluations and
+the whole-task records already written (a folder brought back without checkpoints); with neither it is
+left out and listed under "missing".
 """
 
 from __future__ import annotations
@@ -28,29 +30,34 @@ def run(ws: Workspace) -> dict:
     s = ws.scale
     out = ws.root / "exp3"
     out.mkdir(exist_ok=True)
-    runs, missing = {}, []
+    chosen, missing = {}, []
+    skills = {"scripted": {"push": "scripted"}}
     for algo in LEARNED:
-        name, run_dir = config_name(algo, s.exp3_demos), ws.trained(algo, s.exp3_demos)
-        if run_dir is None:
+        name = config_name(algo, s.exp3_demos)
+        evaluation = ws.learned(algo, s.exp3_demos, ws.instances(1))
+        if evaluation is None:
             missing.append(name)
             continue
-        runs[name] = (run_dir, chosen_epoch(ws.evaluation(run_dir, ws.instances(1))))
-    skills = {"scripted": {"push": "scripted"}}
-    for name, (run_dir, epoch) in runs.items():
-        skills |= {f"{name}/seed{i}": {"push": str(run_dir), "epoch": epoch, "seed_index": i}
-                   for i in range(min(s.whole_task_seeds, s.seeds))}
-    results = {"scale": s.name, "chosen_epochs": {n: e for n, (_, e) in runs.items()}, "objects": {},
-               "missing": missing}
+        chosen[name] = chosen_epoch(evaluation)
+        run_dir = ws.trained(algo, s.exp3_demos)  # None: only its evaluations and whole-task records are here
+        if run_dir is not None:
+            skills |= {f"{name}/seed{i}": {"push": str(run_dir), "epoch": chosen[name], "seed_index": i}
+                       for i in range(min(s.whole_task_seeds, s.seeds))}
+    results = {"scale": s.name, "chosen_epochs": chosen, "objects": {}, "missing": missing}
     rows = []
     for k in s.objects:
         instances = ws.instances(k)
         scripted = ws.scripted(instances).success[0, 0].astype(float)
         push = {"scripted": median_ci(scripted, s.bootstrap) if len(scripted) > 1 else (float(scripted.mean()),) * 3}
-        for name, (run_dir, epoch) in runs.items():
-            push[name] = median_ci(per_seed_rates(ws.evaluation(run_dir, instances, [epoch]))[0], s.bootstrap)
+        for algo, name in ((a, config_name(a, s.exp3_demos)) for a in LEARNED):
+            evaluation = ws.learned(algo, s.exp3_demos, instances, [chosen[name]]) if name in chosen else None
+            if evaluation is not None:
+                push[name] = median_ci(per_seed_rates(evaluation)[0], s.bootstrap)
+            elif name in chosen:
+                missing.append(f"{name} on {k} objects")
         records = run_problems(out / f"whole_task_{k}obj.jsonl", k, s.whole_task_problems, s.instance_seed,
                                s.budget_s, skills, collect_workers())
-        task = _whole_task_rates(records, ["scripted", *runs])
+        task = _whole_task_rates(records, list(push))
         results["objects"][str(k)] = {"push_success": push, "whole_task": task,
                                       "tamp_solved": float(np.mean([r["solved"] for r in records]))}
         rows += [(k, name, *push[name], task[name]["task_success"], task[name]["push_success"]) for name in push]

@@ -74,7 +74,7 @@ def test_results_assemble_from_evaluations_without_checkpoints(smoke, tmp_path):
     copy = tmp_path / "brought_back"
     shutil.copytree(out, copy, ignore=shutil.ignore_patterns("checkpoints", "resume", "collect", "*.hdf5", ".jax_cache"))
     (copy / "eval" / f"bcq_{s.demo_sizes[-1]}__eval_1obj.npz").unlink()
-    assert main(["experiment", "exp1", "exp2", "--scale", "smoke", "--runs", "none", "--out", str(copy),
+    assert main(["experiment", "exp1", "exp2", "exp3", "--scale", "smoke", "--runs", "none", "--out", str(copy),
                  "--no-progress"]) == 0
     full, part = (json.loads((d / "exp1" / "results.json").read_text()) for d in (out, copy))
     missing = f"ORL{s.demo_sizes[-1]}"
@@ -82,6 +82,7 @@ def test_results_assemble_from_evaluations_without_checkpoints(smoke, tmp_path):
     assert part["configs"] == {name: c for name, c in full["configs"].items() if name != missing}
     full, part = (json.loads((d / "exp2" / "results.json").read_text()) for d in (out, copy))
     assert part["tqc"] == full["tqc"] and part["missing"] == [missing]
+    assert _rows(copy / "exp3" / "table.csv") == _rows(out / "exp3" / "table.csv")  # exp3_demos is not the missing size
     assert not (copy / "data" / f"demos_{s.demo_sizes[0]}.hdf5").exists()  # nothing was collected again
     assert f"left out): {missing}" in (copy / "REPORT.md").read_text()
 
