@@ -36,7 +36,7 @@ class PushRecord:
     obs: np.ndarray  # (T + 1, 14) before the first and after each action (mjx_tamp.env.task)
     states: np.ndarray  # (T + 1, nq + nv) MuJoCo qpos and qvel at the same times
     p_world_final: np.ndarray  # (3,) the block's centre after settling [m]
-    diverged: bool  # the physics went non-finite (the record stops there)
+    diverged: bool  # the physics diverged (env.state.physics_ok; the record stops there)
 
 
 def run_push_mujoco(scene: Scene, start: PushStart) -> PushRecord:

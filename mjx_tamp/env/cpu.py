@@ -1,4 +1,9 @@
-"""The push environment on MuJoCo C: one env, for planning, collection and CPU users."""
+"""The push environment on MuJoCo C: one env, for planning, collection and CPU users.
+
+As on MJX, an env whose object has left the table (`fallen`) freezes: later steps leave its state
+unchanged. A diverged simulation (non-finite, MAX_SPEED exceeded or MuJoCo's bad-acceleration warning)
+is reported `failed`, and stepping on from it is refused.
+"""
 
 from __future__ import annotations
 
@@ -9,7 +14,7 @@ from models.scene import Scene
 from mjx_tamp.env import task
 from mjx_tamp.env.instance import PushInstance
 from mjx_tamp.env.layout import PushLayout
-from mjx_tamp.env.state import TaskState, task_state
+from mjx_tamp.env.state import TaskState, physics_ok, task_state
 from mjx_tamp.errors import ActionError, MjxTampError
 
 
@@ -43,13 +48,16 @@ class PushEnv:
             raise ActionError(f"action must have shape ({task.ACTION_DIM},), got {action.shape}")
         if not np.all(np.isfinite(action)):
             raise ActionError(f"action has non-finite entries: {action.tolist()}")
+        p_base_ee_before = self.state.obs[:3]
+        if self.state.fallen:
+            self.state = self._read(p_base_ee_before, self.state.t + 1, False)
+            return self.state
         lay = self.layout
         self.data.ctrl[lay.ctrl_arm] = task.arm_targets(
             np, self.data.ctrl[lay.ctrl_arm], action, lay.ctrl_arm_low, lay.ctrl_arm_high
         )
-        p_base_ee_before = self.state.obs[:3]
         mujoco.mj_step(self.model, self.data, nstep=lay.n_substeps)
-        diverged = not (np.all(np.isfinite(self.data.qpos)) and np.all(np.isfinite(self.data.qvel)))
+        diverged = not physics_ok(np, self.data.qpos, self.data.qvel)
         diverged |= self.data.warning[mujoco.mjtWarning.mjWARN_BADQACC].number > 0
         self.state = self._read(p_base_ee_before, self.state.t + 1, bool(diverged))
         return self.state

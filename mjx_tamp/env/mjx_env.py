@@ -1,8 +1,9 @@
 """The push environment on MJX: pure `reset` / `step`, jit- and vmap-able, for GPU batches.
 
 The MJX model is closed over (never a jit argument: that would recompile on every call).
-A non-finite action or physics state marks the env `failed` and freezes its state; it never
-silently carries NaNs forward.
+A non-finite action or a diverged physics state (state.physics_ok) marks the env `failed` and freezes
+its state; it never silently carries NaNs forward. An env whose object has left the table (`fallen`)
+freezes too: with no floor for blocks it would fall for ever, and its observations with it.
 """
 
 from __future__ import annotations
@@ -16,7 +17,7 @@ from models.scene import Scene
 from mjx_tamp.env import task
 from mjx_tamp.env.instance import PushInstance
 from mjx_tamp.env.layout import PushLayout
-from mjx_tamp.env.state import TaskState, task_state
+from mjx_tamp.env.state import TaskState, physics_ok, task_state
 from mjx_tamp.errors import ActionError
 
 
@@ -52,9 +53,11 @@ class MjxPushEnv:
         ctrl_arm = task.arm_targets(jnp, data.ctrl[lay.ctrl_arm], action, lay.ctrl_arm_low, lay.ctrl_arm_high)
         stepped = data.replace(ctrl=data.ctrl.at[lay.ctrl_arm].set(ctrl_arm))
         stepped = jax.lax.fori_loop(0, lay.n_substeps, lambda _, d: mjx.step(self.mjx_model, d), stepped)
-        ok = finite & jnp.all(jnp.isfinite(stepped.qpos)) & jnp.all(jnp.isfinite(stepped.qvel)) & ~state.task.failed
-        data = jax.tree_util.tree_map(lambda new, old: jnp.where(ok, new, old), stepped, data)
-        task_now = self._read(data, state.p_world_goal, state.task.obs[:3], state.task.t + 1, ~ok)
+        frozen = state.task.failed | state.task.fallen
+        failed = state.task.failed | ~frozen & ~(finite & physics_ok(jnp, stepped.qpos, stepped.qvel))
+        advance = ~frozen & ~failed
+        data = jax.tree_util.tree_map(lambda new, old: jnp.where(advance, new, old), stepped, data)
+        task_now = self._read(data, state.p_world_goal, state.task.obs[:3], state.task.t + 1, failed)
         return state.replace(data=data, task=task_now)
 
     def _read(self, data: mjx.Data, goal, p_base_ee_before, t, failed) -> TaskState:

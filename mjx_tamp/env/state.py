@@ -8,6 +8,17 @@ from mjx_tamp.env import task
 from mjx_tamp.env.layout import PushLayout
 
 
+# [m/s or rad/s] a |qvel| entry above this is a diverged simulation, not motion: 10x the largest speed
+# seen under uniform random arm actions from TAMP push starts (10.2 rad/s, a spinning block). MJX can
+# blow up without NaNs: in online training one block ended hundreds of km away within an episode.
+MAX_SPEED = 100.0
+
+
+def physics_ok(xp, qpos, qvel):
+    """Whether a physics state is finite and its speeds are bounded (MAX_SPEED)."""
+    return xp.all(xp.isfinite(qpos)) & xp.all(xp.isfinite(qvel)) & xp.all(xp.abs(qvel) <= MAX_SPEED)
+
+
 @struct.dataclass
 class TaskState:
     obs: object  # (14,) see mjx_tamp.env.task
@@ -15,8 +26,8 @@ class TaskState:
     velocity: object  # (9,)
     reward: object  # () dense reward
     success: object  # () bool: object within 5 cm of the goal
-    fallen: object  # () bool: object left the table
-    failed: object  # () bool: non-finite action or physics state (MJX); the state stops changing
+    fallen: object  # () bool: object left the table; the env's state stops changing (no floor for blocks)
+    failed: object  # () bool: non-finite action (MJX) or a diverged simulation; the state stops changing
     t: object  # () control steps since reset
 
 

@@ -6,7 +6,8 @@ the scan; only per-episode reductions are kept (no trajectories):
   rollouts; the paper's push success),
 - `steps`: the first such step (horizon when never),
 - `final_distance_m`: object-to-goal distance after the last step, and `final_success` (< 5 cm),
-- `failed`: the physics went non-finite (counted, never a crash; the env freezes, see mjx_env.py).
+- `failed`: the physics diverged (non-finite or too fast; counted, never a crash; the env freezes, see
+  mjx_env.py).
 Policies are evaluated in chunks of `chunk` (padded, one compilation for all chunks), each chunk split
 over the devices of a `learners.sharding.DataParallel`.
 """

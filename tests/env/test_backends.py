@@ -1,5 +1,7 @@
 """MuJoCo C and MJX run the same task. Each jitted program here compiles once (about 20 s on CPU)."""
 
+import dataclasses
+
 import jax
 import jax.numpy as jnp
 import numpy as np
@@ -62,6 +64,26 @@ def test_mjx_marks_non_finite_actions_failed_and_freezes(setup):
     np.testing.assert_array_equal(np.asarray(bad.data.qpos), np.asarray(state.data.qpos))
     later = step(bad, jnp.ones(7))
     assert bool(later.task.failed) and np.all(np.isfinite(np.asarray(later.task.obs)))
+    np.testing.assert_array_equal(np.asarray(later.data.qpos), np.asarray(state.data.qpos))
+
+
+def test_mjx_freezes_a_diverged_simulation_as_failed(setup):
+    _, instance, env, reset, step = setup
+    state = step(reset(instance), jnp.zeros(7))
+    o = env.layout.qvel_obj
+    thrown = state.replace(data=state.data.replace(qvel=state.data.qvel.at[o].set(1e4)))  # finite, not physics
+    bad = step(thrown, jnp.zeros(7))
+    assert bool(bad.task.failed) and not bool(state.task.failed)
+    np.testing.assert_array_equal(np.asarray(bad.data.qpos), np.asarray(state.data.qpos))
+
+
+def test_mjx_freezes_an_object_that_left_the_table(setup):
+    scene, instance, env, reset, step = setup
+    off = instance.qpos.copy()
+    off[env.layout.qpos_obj:env.layout.qpos_obj + 3] = [scene.table.center_xy[0], 1.5, scene.table.top_z - 0.1]
+    state = reset(dataclasses.replace(instance, qpos=off))
+    later = step(step(state, jnp.ones(7)), jnp.ones(7))
+    assert bool(later.task.fallen) and not bool(later.task.failed)
     np.testing.assert_array_equal(np.asarray(later.data.qpos), np.asarray(state.data.qpos))
 
 

@@ -1,3 +1,5 @@
+import dataclasses
+
 import numpy as np
 import pytest
 
@@ -58,3 +60,21 @@ def test_cpu_env_rejects_bad_actions_and_reports_a_finite_state():
         state = env.step(np.full(7, 0.5))
     assert state.t == 5 and np.all(np.isfinite(state.obs)) and not state.failed
     assert np.linalg.norm(state.velocity[:3]) > 0.01  # the arm moved
+
+
+def test_cpu_env_freezes_a_fallen_object_and_flags_a_diverged_one():
+    scene = build_scene(SceneConfig(n_objects=1, seed=1))
+    env = PushEnv(scene)
+    start = home_instance(scene)
+    o = env.layout.qpos_obj
+    off = start.qpos.copy()
+    off[o:o + 3] = [scene.table.center_xy[0], 1.5, scene.table.top_z - 0.1]
+    fallen = env.reset(dataclasses.replace(start, qpos=off))
+    frozen = env.data.qpos.copy()
+    state = env.step(np.ones(7))
+    assert state.fallen and not state.failed and state.t == 1
+    np.testing.assert_array_equal(env.data.qpos, frozen)
+    np.testing.assert_array_equal(state.obs, fallen.obs)
+    env.reset(start)
+    env.data.qvel[env.layout.qvel_obj] = 1e4  # finite, but no motion of this task
+    assert env.step(np.zeros(7)).failed
