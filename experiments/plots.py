@@ -8,6 +8,7 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+from matplotlib.ticker import NullFormatter  # noqa: E402
 
 BASELINE_STYLES = ("--", ":", "-.")
 
@@ -28,6 +29,7 @@ def band_plot(path: Path, panels: dict[str, dict[str, tuple]], baselines: dict[s
             ax.axhline(value, color="k", linestyle=style, linewidth=1, label=name)
         if log_x:
             ax.set_xscale("log")
+            ax.xaxis.set_minor_formatter(NullFormatter())  # labels at powers of ten only: within a decade they overlap
         ax.set_title(panel)
         ax.set_xlabel(xlabel)
         ax.set_ylim(-0.02, 1.02)
