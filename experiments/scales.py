@@ -90,5 +90,6 @@ def with_overrides(scale: Scale, overrides: dict[str, str]) -> Scale:
 
 
 def collect_workers() -> int:
-    """Collection processes: every core (TAMP and the MuJoCo C executor are single-threaded)."""
-    return max(1, os.cpu_count() or 1)
+    """Collection processes: one per core this process may run on (TAMP and the MuJoCo C executor are
+    single-threaded; `taskset` narrows them)."""
+    return max(1, len(os.sched_getaffinity(0)))

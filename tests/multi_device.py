@@ -77,8 +77,8 @@ def train(out: Path, data: str) -> dict:
 
 def evaluate_toy(out: Path) -> dict:
     """The evaluator on a point toy env (no MJX: compiles in seconds): 5 stochastic BCQ policies ×
-    3 instances on 1 device (one chunk of 5) and on 4 (one chunk of 8; chunks of 4), and the scripted
-    policy (instances split: 3 on 4 devices)."""
+    3 instances on 1 device (one chunk of 5; chunks of 2 × 2 instances) and on 4 (one chunk of 8;
+    chunks of 4), and the scripted policy (instances split: 3 on 4 devices; 2 per call on 1)."""
     import jax
 
     from learners import BCQConfig
@@ -92,15 +92,17 @@ def evaluate_toy(out: Path) -> dict:
     policy, params = learned_params(BCQConfig(critic_layers=(16,), vae_layers=(16,), actor_layers=(16,),
                                               num_action_samples_act=8), 5)
     key = jax.random.PRNGKey(3)
-    for name, devices, chunk in (("bcq_1", 1, 5), ("bcq_4", 4, 8), ("bcq_4_chunks", 4, 4)):
+    for name, devices, chunk, instance_chunk in (("bcq_1", 1, 5, None), ("bcq_1_split", 1, 2, 2),
+                                                 ("bcq_4", 4, 8, None), ("bcq_4_chunks", 4, 4, None)):
         evaluate = make_evaluator(env, policy, 6, data_parallel(devices))
-        results = evaluate_policies(evaluate, policy, params, instances, key, chunk)
+        results = evaluate_policies(evaluate, policy, params, instances, key, chunk, instance_chunk)
         np.savez(out / f"{name}.npz", **dataclasses.asdict(results))
     scripted = scripted_policy()
-    for devices in (1, 4):
+    for name, devices, instance_chunk in (("scripted_1", 1, None), ("scripted_1_split", 1, 2), ("scripted_4", 4, None)):
         evaluate = make_evaluator(env, scripted, 6, data_parallel(devices))
-        results = evaluate_policies(evaluate, scripted, scripted_params(instances), instances, key)
-        np.savez(out / f"scripted_{devices}.npz", **dataclasses.asdict(results))
+        results = evaluate_policies(evaluate, scripted, scripted_params(instances), instances, key,
+                                    instance_chunk=instance_chunk)
+        np.savez(out / f"{name}.npz", **dataclasses.asdict(results))
     return {}
 
 

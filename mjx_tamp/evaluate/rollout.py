@@ -85,31 +85,50 @@ def make_evaluator(env: MjxPushEnv, policy: Policy, horizon: int = HORIZON, para
     return jax.jit(parallel.map(jax.vmap(episode, in_axes=(None, 0, 0)), in_axes=(0, None, 0)))
 
 
-def evaluate_policies(evaluate, policy: Policy, params, instances: EvalInstances, key, chunk: int = 20) -> EpisodeResults:
+def evaluate_policies(evaluate, policy: Policy, params, instances: EvalInstances, key, chunk: int = 20,
+                      instance_chunk: int | None = None) -> EpisodeResults:
     """Evaluate P stacked policies (leading axis of every params leaf) on all instances with the
     program `evaluate` from `make_evaluator`; episode (i, j) uses key split(key, (P, N))[i, j] (as the
-    MuJoCo backend does). See `evaluate_episodes` for `chunk`."""
+    MuJoCo backend does). See `evaluate_episodes` for `chunk` and `instance_chunk`."""
     keys = jax.random.split(key, (policy_count(policy, params), len(instances)))
-    return evaluate_episodes(evaluate, policy, params, instances, keys, chunk)
+    return evaluate_episodes(evaluate, policy, params, instances, keys, chunk, instance_chunk)
 
 
-def evaluate_episodes(evaluate, policy: Policy, params, instances: EvalInstances, keys, chunk: int = 20) -> EpisodeResults:
+def evaluate_episodes(evaluate, policy: Policy, params, instances: EvalInstances, keys, chunk: int = 20,
+                      instance_chunk: int | None = None) -> EpisodeResults:
     """`evaluate_policies` with every episode's key given: keys [P, N] ([1, N] for the scripted push).
 
-    Policies go to `evaluate` `chunk` at a time, the last chunk padded by repetition (reuse `evaluate`:
-    every call with the same chunk shares one compile); make `chunk` a multiple of its device count."""
+    Policies go to `evaluate` `chunk` at a time and instances `instance_chunk` at a time (None: all at
+    once), the last chunk of each padded by repetition (reuse `evaluate`: every call with the same chunks
+    shares one compile); make the chunk that is split over devices (policies, or the scripted push's
+    instances) a multiple of their count. Results do not depend on the chunks."""
     batch = jax.tree_util.tree_map(jnp.asarray, instances.push_instances())
     params = jax.device_get(params)  # host arrays: the program splits them over its devices
-    if policy.per_instance_params:
-        return _results([evaluate(params, batch, keys)])
+    n = len(instances)
+    per_call = n if instance_chunk is None else min(instance_chunk, n)
+    columns = []
+    for start in range(0, n, per_call):
+        jdx = np.minimum(np.arange(start, start + per_call), n - 1)
+        part = jax.tree_util.tree_map(lambda x: x[jdx], batch)
+        if policy.per_instance_params:
+            out = evaluate(jax.tree_util.tree_map(lambda x: x[jdx], params), part, keys[:, jdx])
+            out = {k: np.asarray(v) for k, v in out.items()}
+        else:
+            out = _over_policies(evaluate, params, part, keys[:, jdx], chunk)
+        columns.append({k: v[:, : min(per_call, n - start)] for k, v in out.items()})
+    return EpisodeResults(**{k: np.concatenate([c[k] for c in columns], axis=1) for k in columns[0]})
+
+
+def _over_policies(evaluate, params, batch, keys, chunk: int) -> dict[str, np.ndarray]:
+    """evaluate's [P, n] outputs for all P policies, `chunk` policies per call."""
     p = len(keys)
     outs = []
     for start in range(0, p, chunk):
         idx = np.minimum(np.arange(start, start + chunk), p - 1)
         part = jax.tree_util.tree_map(lambda x: x[idx], params)
         out = evaluate(part, batch, keys[idx])
-        outs.append(jax.tree_util.tree_map(lambda x: x[: min(chunk, p - start)], out))
-    return _results(outs)
+        outs.append({k: np.asarray(v)[: min(chunk, p - start)] for k, v in out.items()})
+    return {k: np.concatenate([o[k] for o in outs], axis=0) for k in outs[0]}
 
 
 def policy_count(policy: Policy, params) -> int:
@@ -120,8 +139,3 @@ def policy_count(policy: Policy, params) -> int:
 def scripted_params(instances: EvalInstances) -> dict:
     return {"actions": jnp.asarray(instances.scripted_actions, dtype=jnp.float32),
             "steps": jnp.asarray(instances.scripted_steps, dtype=jnp.int32)}
-
-
-def _results(outs) -> EpisodeResults:
-    cat = {k: np.concatenate([np.asarray(o[k]) for o in outs], axis=0) for k in outs[0]}
-    return EpisodeResults(**cat)

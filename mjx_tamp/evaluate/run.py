@@ -22,9 +22,10 @@ log = logging.getLogger(__name__)
 
 BACKENDS = ("mjx", "mujoco")
 TARGET_ENVS = 32_768  # parallel episodes per device and MJX program call: where one GPU saturates (BENCHMARKS.md)
-# On XLA:CPU, programs of more than about 100 parallel episodes were seen to stall (every runtime thread
-# waiting, no progress; 150 and 300 episodes stalled, 60 and 80 ran): CPU calls hold at most this many.
-CPU_EPISODES_PER_CALL = 64
+# On XLA:CPU (jaxlib 0.10), MJX programs of 50 or more parallel episodes were seen to stall at times
+# (every runtime thread waiting, no progress; 64 and 80 also ran, 25 always did): CPU calls hold at
+# most this many, splitting the instances too when they are more (BENCHMARKS.md, known problems).
+CPU_EPISODES_PER_CALL = 32
 
 
 def checkpoint_epochs(run_dir: str | Path) -> list[int]:
@@ -61,13 +62,13 @@ def evaluate_run(run_dir: str | Path, instances: EvalInstances, backend: str = "
     log.info("evaluating on %s", parallel.describe())
     group = checkpoints_per_call(len(epochs), seeds * len(instances), parallel.size)
     run = _runner(backend, instances, policy, horizon, parallel)
+    chunk = parallel.padded(group * seeds)
+    if jax.default_backend() == "cpu":
+        chunk = min(chunk, parallel.padded(max(1, CPU_EPISODES_PER_CALL // _cpu_instance_chunk(len(instances)))))
     parts = []
     for start in range(0, len(epochs), group):
         part = epochs[start:start + group]
         keys = [jax.random.fold_in(jax.random.PRNGKey(seed), e) for e in part]
-        chunk = parallel.padded(group * seeds)
-        if jax.default_backend() == "cpu":
-            chunk = min(chunk, parallel.padded(max(1, CPU_EPISODES_PER_CALL // len(instances))))
         parts.append(run([load_policy_checkpoint(run_dir, e).policy_params() for e in part], keys, chunk))
     return Evaluation.from_episodes(policy.name, epochs, seeds, _concat(parts))
 
@@ -83,9 +84,18 @@ def evaluate_scripted(instances: EvalInstances, backend: str = "mjx", horizon: i
 
 def checkpoints_per_call(checkpoints: int, episodes_per_checkpoint: int, devices: int) -> int:
     """Checkpoints per program call: at most about TARGET_ENVS episodes per device, in calls of equal size."""
-    most = max(1, TARGET_ENVS * devices // episodes_per_checkpoint)
-    calls = -(-checkpoints // most)
-    return -(-checkpoints // calls)
+    return _equal_parts(checkpoints, max(1, TARGET_ENVS * devices // episodes_per_checkpoint))
+
+
+def _cpu_instance_chunk(instances: int) -> int:
+    """Instances per XLA:CPU program call: at most CPU_EPISODES_PER_CALL, in calls of equal size."""
+    return _equal_parts(instances, CPU_EPISODES_PER_CALL)
+
+
+def _equal_parts(total: int, most: int) -> int:
+    """The size of the fewest equal parts of `total` that are at most `most` each."""
+    calls = -(-total // most)
+    return -(-total // calls)
 
 
 def _runner(backend: str, instances: EvalInstances, policy: Policy, horizon: int, parallel: DataParallel):
@@ -102,12 +112,17 @@ def _runner(backend: str, instances: EvalInstances, policy: Policy, horizon: int
     from mjx_tamp.env.mjx_env import MjxPushEnv
 
     evaluate = make_evaluator(MjxPushEnv(instances.scene(), instances.object_index), policy, horizon, parallel)
+    instance_chunk = None
+    if jax.default_backend() == "cpu":
+        instance_chunk = _cpu_instance_chunk(len(instances))
+        if policy.per_instance_params:  # the scripted push splits its instances over the devices
+            instance_chunk = parallel.padded(instance_chunk)
 
     def run(params, keys, chunk):
         stacked = jax.tree_util.tree_map(lambda *x: np.concatenate(x), *params)
         episode_keys = jnp.concatenate([jax.random.split(k, (policy_count(policy, p), len(instances)))
                                         for p, k in zip(params, keys)])
-        return evaluate_episodes(evaluate, policy, stacked, instances, episode_keys, chunk)
+        return evaluate_episodes(evaluate, policy, stacked, instances, episode_keys, chunk, instance_chunk)
 
     return run
 

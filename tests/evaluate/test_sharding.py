@@ -1,5 +1,6 @@
 """The evaluator with policies (or, for the scripted push, instances) split over devices gives the
-results of one device, for any chunking and device counts that do not divide the batch."""
+results of one device, for any chunking (of policies and of instances) and device counts that do not
+divide the batch."""
 
 from __future__ import annotations
 
@@ -24,9 +25,13 @@ def test_split_policies_and_instances_give_the_one_device_results(tmp_path):
     assert len(np.unique(one["final_distance_m"].round(6))) > 5, "policies and instances differ"
     _assert_same(load(tmp_path / "bcq_4.npz"), one)
     _assert_same(load(tmp_path / "bcq_4_chunks.npz"), one)
+    _assert_same(load(tmp_path / "bcq_1_split.npz"), one)
     scripted = load(tmp_path / "scripted_1.npz")
     assert scripted["final_distance_m"].shape == (1, 3)
     _assert_same(load(tmp_path / "scripted_4.npz"), scripted)
+    split = load(tmp_path / "scripted_1_split.npz")  # another batch size: distances may differ in the last bit
+    _assert_same(split, scripted, ("reached", "steps", "final_success", "failed"))
+    np.testing.assert_allclose(split["final_distance_m"], scripted["final_distance_m"], rtol=1e-6)
 
 
 @pytest.mark.slow
