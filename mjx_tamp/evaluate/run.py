@@ -22,9 +22,10 @@ log = logging.getLogger(__name__)
 
 BACKENDS = ("mjx", "mujoco")
 TARGET_ENVS = 32_768  # parallel episodes per device and MJX program call: where one GPU saturates (BENCHMARKS.md)
-# On XLA:CPU (jaxlib 0.10), MJX programs of 50 or more parallel episodes were seen to stall at times
-# (every runtime thread waiting, no progress; 64 and 80 also ran, 25 always did): CPU calls hold at
-# most this many, splitting the instances too when they are more (BENCHMARKS.md, known problems).
+# On XLA:CPU, calls hold at most this many episodes, splitting the instances too when they are more:
+# CPU throughput does not grow with the batch (100 2-block episodes: 66 s in one call, 64 s in four),
+# and bigger programs deadlocked at times under the concurrency-optimized scheduler, which
+# mjx_tamp.xla turns off only where jaxlib knows the flag (BENCHMARKS.md, known problems).
 CPU_EPISODES_PER_CALL = 32
 
 
