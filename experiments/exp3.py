@@ -3,8 +3,8 @@ IL and ORL policies trained on `exp3_demos` demos (the paper's IL1k and ORL1k), 
 Experiment 1 chose.
 
 Push-skill success (the paper's Table I): every seed on the k-block evaluation instances (MJX),
-median ± 90 % bootstrap CI over seeds; the scripted push is one deterministic policy, so its interval
-resamples instances. Whole-task success: TAMP plans executed end to end with each push skill
+median ± 90 % bootstrap CI over seeds; the scripted push is one deterministic policy, so its figure is
+its success rate over the instances, with an interval that resamples instances. Whole-task success: TAMP plans executed end to end with each push skill
 (experiments/whole_task.py). Writes exp3/table.csv, exp3/table.md and exp3/results.json. A learned
 policy the workspace may not train is taken from its finished run, else from its cached evaluations and
 the whole-task records already written (a folder brought back without checkpoints); with neither it is
@@ -20,7 +20,7 @@ import numpy as np
 from experiments.exp1 import chosen_epoch
 from experiments.scales import collect_workers
 from experiments.stages import Workspace, config_name, per_seed_rates, write_csv
-from experiments.stats import median_ci
+from experiments.stats import mean_ci, median_ci
 from experiments.whole_task import run_problems
 
 LEARNED = ("bc-rnn", "bcq")
@@ -48,7 +48,7 @@ def run(ws: Workspace) -> dict:
     for k in s.objects:
         instances = ws.instances(k)
         scripted = ws.scripted(instances).success[0, 0].astype(float)
-        push = {"scripted": median_ci(scripted, s.bootstrap) if len(scripted) > 1 else (float(scripted.mean()),) * 3}
+        push = {"scripted": mean_ci(scripted, s.bootstrap)}
         for algo, name in ((a, config_name(a, s.exp3_demos)) for a in LEARNED):
             evaluation = ws.learned(algo, s.exp3_demos, instances, [chosen[name]]) if name in chosen else None
             if evaluation is not None:
@@ -81,7 +81,8 @@ def _whole_task_rates(records: list[dict], policies: list[str]) -> dict[str, dic
 
 
 def table_markdown(rows) -> str:
-    lines = ["| objects | policy | push success (median [90% CI]) | whole-task success | push success in whole task |",
+    lines = ["| objects | policy | push success (median over seeds [90% CI]; scripted: rate over instances) "
+             "| whole-task success | push success in whole task |",
              "|---|---|---|---|---|"]
     lines += [f"| {k} | {name} | {100 * m:.1f} [{100 * lo:.1f}, {100 * hi:.1f}] | {100 * t:.1f} | {100 * p:.1f} |"
               for k, name, m, lo, hi, t, p in rows]

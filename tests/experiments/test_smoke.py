@@ -6,6 +6,7 @@ import csv
 import json
 import shutil
 
+import numpy as np
 import pytest
 
 from mjx_tamp.cli import main
@@ -57,6 +58,10 @@ def test_experiment_3_table_covers_every_object_count_and_skill(smoke):
     for k in s.objects:
         lines = (out / "exp3" / f"whole_task_{k}obj.jsonl").read_text().splitlines()
         assert sorted(json.loads(line)["problem"] for line in lines) == list(range(s.whole_task_problems))
+        with np.load(out / "eval" / f"scripted__eval_{k}obj.npz") as f:  # a rate over instances, not their median
+            scripted_rate = float(f["success"].mean())
+        row = next(r for r in rows if int(r["objects"]) == k and r["policy"] == "scripted")
+        assert float(row["push_median"]) == pytest.approx(scripted_rate)
     report = (out / "REPORT.md").read_text()
     assert "Experiment 1" in report and "Table I" in report and "not the paper's scale" in report
 
