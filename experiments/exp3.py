@@ -22,6 +22,7 @@ from experiments.scales import collect_workers
 from experiments.stages import Workspace, config_name, per_seed_rates, write_csv
 from experiments.stats import mean_ci, median_ci
 from experiments.whole_task import run_problems
+from mjx_tamp.evaluate.instances import load_instances
 
 LEARNED = ("bc-rnn", "bcq")
 
@@ -59,7 +60,8 @@ def run(ws: Workspace) -> dict:
                                s.budget_s, skills, collect_workers())
         task = _whole_task_rates(records, list(push))
         results["objects"][str(k)] = {"push_success": push, "whole_task": task,
-                                      "tamp_solved": float(np.mean([r["solved"] for r in records]))}
+                                      "tamp_solved": float(np.mean([r["solved"] for r in records])),
+                                      "instances": load_instances(instances).source}
         rows += [(k, name, *push[name], task[name]["task_success"], task[name]["push_success"]) for name in push]
     header = ("objects", "policy", "push_median", "push_ci90_low", "push_ci90_high", "task_success", "task_push_success")
     write_csv(out / "table.csv", header, rows)

@@ -107,5 +107,9 @@ def _exp3(r: dict) -> str:
             lines.append(f"| {k} | {name} | {_ci(triple)} | {paper if paper is not None else '—'} | "
                          f"{_pct(task['task_success'])} ({task['executions']} runs) | {_pct(o['tamp_solved'])} |")
     lines += ["", "The paper's numbers are for IL1k / ORL1k; at other scales the paper column compares the same role.",
-              "Paper: learned push success with 2 and 3 objects within a few points of the 1-object rate.\n"]
-    return "\n".join(lines)
+              "Paper: learned push success with 2 and 3 objects within a few points of the 1-object rate.\n",
+              "The push column starts from the instance sets below, which leave out problems whose final push would "
+              "start misaligned (an earlier open-loop push left the block off plan); the whole task runs every "
+              "problem, so its push rate is about the usable share times the instance rate (BENCHMARKS.md).\n"]
+    lines += [f"- {k}-object set: {o['instances']}" for k, o in r["objects"].items() if "instances" in o]
+    return "\n".join(lines) + "\n"

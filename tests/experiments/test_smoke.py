@@ -64,6 +64,7 @@ def test_experiment_3_table_covers_every_object_count_and_skill(smoke):
         assert float(row["push_median"]) == pytest.approx(scripted_rate)
     report = (out / "REPORT.md").read_text()
     assert "Experiment 1" in report and "Table I" in report and "not the paper's scale" in report
+    assert report.count("misaligned starts") == len(s.objects)  # each instance set's filter, beside Table I
 
 
 def test_a_finished_experiment_is_not_redone(smoke):
