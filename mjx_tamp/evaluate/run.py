@@ -64,8 +64,6 @@ def evaluate_run(run_dir: str | Path, instances: EvalInstances, backend: str = "
     group = checkpoints_per_call(len(epochs), seeds * len(instances), parallel.size)
     run = _runner(backend, instances, policy, horizon, parallel)
     chunk = parallel.padded(group * seeds)
-    if jax.default_backend() == "cpu":
-        chunk = min(chunk, parallel.padded(max(1, CPU_EPISODES_PER_CALL // _cpu_instance_chunk(len(instances)))))
     parts = []
     for start in range(0, len(epochs), group):
         part = epochs[start:start + group]
@@ -102,7 +100,8 @@ def _equal_parts(total: int, most: int) -> int:
 def _runner(backend: str, instances: EvalInstances, policy: Policy, horizon: int, parallel: DataParallel):
     """run(params, keys, chunk) -> EpisodeResults on `backend` for the policies of several checkpoints:
     params[c] holds checkpoint c's seeds, whose episodes use keys split(keys[c], (seeds, N)); the MJX
-    program is built once and takes `chunk` policies per call."""
+    program is built once and takes `chunk` policies per call (on XLA:CPU at most CPU_EPISODES_PER_CALL
+    episodes, splitting the instances too)."""
     if backend not in BACKENDS:
         raise MjxTampError(f"backend must be one of {BACKENDS}, got {backend!r}")
     if backend == "mujoco":
@@ -113,13 +112,14 @@ def _runner(backend: str, instances: EvalInstances, policy: Policy, horizon: int
     from mjx_tamp.env.mjx_env import MjxPushEnv
 
     evaluate = make_evaluator(MjxPushEnv(instances.scene(), instances.object_index), policy, horizon, parallel)
-    instance_chunk = None
-    if jax.default_backend() == "cpu":
-        instance_chunk = _cpu_instance_chunk(len(instances))
-        if policy.per_instance_params:  # the scripted push splits its instances over the devices
-            instance_chunk = parallel.padded(instance_chunk)
+    cpu = jax.default_backend() == "cpu"
+    instance_chunk = _cpu_instance_chunk(len(instances)) if cpu else None
+    if cpu and policy.per_instance_params:  # the scripted push splits its instances over the devices
+        instance_chunk = parallel.padded(instance_chunk)
 
     def run(params, keys, chunk):
+        if cpu:  # at most CPU_EPISODES_PER_CALL episodes per call
+            chunk = min(chunk, parallel.padded(max(1, CPU_EPISODES_PER_CALL // instance_chunk)))
         stacked = jax.tree_util.tree_map(lambda *x: np.concatenate(x), *params)
         episode_keys = jnp.concatenate([jax.random.split(k, (policy_count(policy, p), len(instances)))
                                         for p, k in zip(params, keys)])
