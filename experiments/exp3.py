@@ -5,10 +5,11 @@ Experiment 1 chose.
 Push-skill success (the paper's Table I): every seed on the k-block evaluation instances (MJX),
 median ± 90 % bootstrap CI over seeds; the scripted push is one deterministic policy, so its figure is
 its success rate over the instances, with an interval that resamples instances. Whole-task success:
-TAMP plans executed end to end with each push skill (experiments/whole_task.py). Writes exp3/table.csv, exp3/table.md and exp3/results.json. A learned
-policy the workspace may not train is taken from its finished run, else from its cached evaluations and
-the whole-task records already written (a folder brought back without checkpoints); with neither it is
-left out and listed under "missing".
+TAMP plans executed end to end with each push skill (experiments/whole_task.py). Writes
+exp3/table.csv, exp3/table.md and exp3/results.json. A learned policy the workspace may not train is
+taken from its finished run, else from its cached evaluations and the whole-task records already
+written (a folder brought back without checkpoints); with neither it is left out and listed under
+"missing".
 """
 
 from __future__ import annotations
