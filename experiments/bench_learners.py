@@ -55,7 +55,8 @@ def main() -> None:
     rows = []
     for algo in args.algos:
         dataset = load_dataset(DataConfig(data), config_class(algo).needs_next_obs)
-        rows += [_throughput(args, algo, data, dataset, seeds, scale["epochs"]) for seeds in scale["seeds"]]
+        rows += [_throughput(args, algo, data, dataset, seeds, scale["epochs"])
+                 for seeds in args.seeds or scale["seeds"]]
     memory = [] if args.no_memory else [
         _memory(args, algo, _dataset(data_dir, scale["memory_demos"]), scale["memory_seeds"])
         for algo in args.algos]
@@ -77,7 +78,9 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--out", help="also write the JSON report here")
     p.add_argument("--no-memory", action="store_true", help="skip the 10k-demo memory measurement")
     p.add_argument("--unroll", action="store_true", help="unroll BC-RNN's LSTM time loop")
-    p.add_argument("--matmul-precision", choices=["default", "high", "highest"],
+    p.add_argument("--seeds", type=int, nargs="+", help="seed counts to time (default: 1 20 60, tiny 1 2 3)")
+    p.add_argument("--matmul-precision",
+                   choices=["default", "high", "highest", "bfloat16", "tensorfloat32", "float32"],
                    help="jax_default_matmul_precision (default: JAX's; TF32 on recent GPUs)")
     p.add_argument("--memory-probe", help=argparse.SUPPRESS)  # internal: ALGO for a child process
     p.add_argument("--probe-data", help=argparse.SUPPRESS)
