@@ -48,8 +48,10 @@ def evaluate_run(run_dir: str | Path, instances: EvalInstances, backend: str = "
 
     MJX programs split the policies over `devices` (learners.sharding.data_parallel: default all of
     them). The episodes of checkpoint e use the keys split(fold_in(PRNGKey(seed), e), (seeds, N)) on
-    either backend, so results depend neither on the device count nor on which checkpoints share a
-    program call. For TQC runs the checkpoint numbers are training episodes rather than epochs."""
+    either backend, so on XLA:CPU results depend neither on the device count nor on which checkpoints
+    share a program call; on a GPU another batch shape rounds differently, which flips some
+    contact-sensitive episodes (experiments/BENCHMARKS.md, "Evaluation noise"). For TQC runs the
+    checkpoint numbers are training episodes rather than epochs."""
     from mjx_tamp.evaluate.checkpoints import load_policy_checkpoint
 
     saved = checkpoint_epochs(run_dir)
