@@ -21,6 +21,7 @@ from pathlib import Path
 import jax
 import numpy as np
 
+from experiments.op_profile import op_times
 from learners import (DataConfig, Dataset, default_config, load_dataset, seed_keys, with_overrides,
                       write_synthetic)
 from learners.registry import config_class
@@ -78,6 +79,7 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--out", help="also write the JSON report here")
     p.add_argument("--no-memory", action="store_true", help="skip the 10k-demo memory measurement")
     p.add_argument("--unroll", action="store_true", help="unroll BC-RNN's LSTM time loop")
+    p.add_argument("--profile", action="store_true", help="also profile one epoch: time per op (kernel)")
     p.add_argument("--seeds", type=int, nargs="+", help="seed counts to time (default: 1 20 60, tiny 1 2 3)")
     p.add_argument("--matmul-precision",
                    choices=["default", "high", "highest", "bfloat16", "tensorfloat32", "float32"],
@@ -129,6 +131,9 @@ def _throughput(args, algo: str, path: str, dataset: Dataset, seeds: int, epochs
            "vs_robomimic": round(rate / ROBOMIMIC_STEPS_PER_S[algo], 1),
            "policy_params_per_seed": int(params),
            "final_train_loss": float(np.mean(metrics["train/loss"]))}
+    if args.profile:  # one more epoch under the profiler: where its time goes
+        hlo = progs.epoch.lower(runners, dataset.data).compile().as_text()
+        row["profile"] = op_times(lambda: jax.block_until_ready(progs.epoch(runners, dataset.data)), hlo_text=hlo)
     print(f"{algo} × {seeds} seeds: {rate:.0f} steps/s", file=sys.stderr)
     return row
 
@@ -185,6 +190,12 @@ def _markdown(report: dict) -> str:
         lines += [f"| {m['algo']} | {m['seeds']} | {m['transitions']} | {m['dataset_gib']} | "
                   f"{m['train_state_gib']} | {m['epoch_temp_gib']} | {m['peak_gib']} |"
                   for m in report["memory"]]
+    for r in (r for r in report["throughput"] if "profile" in r):
+        lines += ["", f"One epoch of {r['algo']} × {r['seeds']} seeds under the profiler: "
+                  f"{r['profile']['total_ms']} ms of ops", "", "| op | ms | calls | share | JAX source |",
+                  "|---|---|---|---|---|"]
+        lines += [f"| {o['op'][:60]} | {o['ms']} | {o['calls']} | {o['share']:.1%} | {o['source'][-90:]} |"
+                  for o in r["profile"]["ops"]]
     hours = report["sweep_hours"]
     lines += ["", "Experiment 1 training sweep (3 sizes × 20 seeds × 2000 epochs per learner) at these "
               "rates: " + ", ".join(f"{k} {v} h" for k, v in sorted(hours.items()))]
