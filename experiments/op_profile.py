@@ -23,7 +23,7 @@ def op_times(fn: Callable[[], object], top: int = 20, hlo_text: str | None = Non
 
     Returns
     - "total_ms": the summed time of every op read;
-    - "ops": the `top` ops by total time, each {"op", "ms", "calls", "share"};
+    - "ops": the `top` ops by total time, each {"op", "ms", "calls", "share", "source"};
     - "categories": ms per `hlo_category`, where the trace's events carry one;
     - "lines": ms per trace line read, to check what was summed.
 
