@@ -73,20 +73,22 @@ def _op_events(planes):
         lines = list(plane.lines)
         chosen = [ln for ln in lines if ln.name == "XLA Ops"] or [ln for ln in lines if not ln.name.startswith("XLA ")]
         for line in chosen:
-            for event, stats in _innermost(line.events):
-                yield f"{plane.name} {line.name}", event.name, stats.get("hlo_category"), event.duration_ns
+            for event in _innermost(line.events):
+                category = dict(event.stats).get("hlo_category")
+                yield f"{plane.name} {line.name}", event.name, category, event.duration_ns
     if gpus:
         return
     for plane in planes:
         for line in plane.lines:
             ops = [e for e in line.events if any(k == "hlo_op" for k, _ in e.stats)]
-            for event, stats in _innermost(ops):
+            for event in _innermost(ops):
+                stats = dict(event.stats)
                 yield f"{plane.name} {line.name}", stats["hlo_op"], stats.get("hlo_category"), event.duration_ns
 
 
 def _innermost(events):
-    """(event, stats) of the events of one line that hold no other event of it."""
+    """The events of one line that hold no other event of it."""
     ordered = sorted(events, key=lambda e: (e.start_ns, -e.end_ns))
     for event, after in zip(ordered, ordered[1:] + [None]):
         if after is None or after.start_ns >= event.end_ns:
-            yield event, dict(event.stats)
+            yield event

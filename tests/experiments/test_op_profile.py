@@ -24,7 +24,7 @@ def test_the_matrix_product_dominates_and_is_counted_per_call():
 def test_only_innermost_events_count():
     event = lambda name, start, end: SimpleNamespace(name=name, start_ns=start, end_ns=end, stats=[])
     loop, body_a, body_b, after = event("while", 0, 10), event("a", 1, 4), event("b", 5, 9), event("c", 10, 12)
-    assert [e.name for e, _ in _innermost([after, body_b, loop, body_a])] == ["a", "b", "c"]
+    assert [e.name for e in _innermost([after, body_b, loop, body_a])] == ["a", "b", "c"]
 
 
 def test_sources_come_from_the_op_name_metadata():
