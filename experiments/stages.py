@@ -33,7 +33,6 @@ import numpy as np
 from experiments.scales import Scale, collect_workers
 from mjx_tamp.errors import MjxTampError
 
-EVAL_FIELDS = ("success", "final_success", "final_distance_m", "steps", "failed")
 LEARNERS = (("bc-rnn", "IL"), ("bcq", "ORL"))
 TQC = "TQC"
 
@@ -200,17 +199,20 @@ class Workspace:
 
     # -- evaluation ---------------------------------------------------------------------------
     def evaluation(self, run_dir: Path, instances_path: Path, epochs: list[int] | None = None):
-        """Every checkpoint (or `epochs`) × seed of `run_dir` on the instances (MJX)."""
+        """Every checkpoint (or `epochs`) × seed of `run_dir` on the instances (MJX). Each program call's
+        checkpoints are stored as soon as they are done, so a killed evaluation resumes with the rest."""
         from mjx_tamp.evaluate.instances import load_instances
         from mjx_tamp.evaluate.run import checkpoint_epochs, evaluate_run
 
         wanted = checkpoint_epochs(run_dir) if epochs is None else list(epochs)
         name = _eval_name(run_dir, instances_path)
-        cached = self._cached(name, wanted)
-        if cached is not None:
-            return cached
-        with self._timed(f"evaluate {name} ({len(wanted)} checkpoints)"):
-            return self._store(name, evaluate_run(run_dir, load_instances(instances_path), epochs=wanted))
+        stored = self._cached(name)
+        missing = [e for e in wanted if stored is None or e not in stored.epochs]
+        if missing:
+            with self._timed(f"evaluate {name} ({len(missing)} checkpoints)"):
+                evaluate_run(run_dir, load_instances(instances_path), epochs=missing,
+                             on_part=lambda part: self._store_part(name, part))
+        return self._cached(name, wanted)
 
     def scripted(self, instances_path: Path):
         """The scripted push (open loop) on the instances."""
@@ -226,7 +228,7 @@ class Workspace:
 
     def _cached(self, name: str, epochs: list[int] | None = None):
         """The stored evaluation `name` at `epochs` (None: all it holds); None if it lacks any."""
-        from mjx_tamp.evaluate.results import Evaluation
+        from mjx_tamp.evaluate.results import RESULT_FIELDS, Evaluation
 
         path = self.root / "eval" / f"{name}.npz"
         if not path.exists():
@@ -237,14 +239,21 @@ class Workspace:
             if not set(epochs) <= set(have):
                 return None
             idx = [have.index(e) for e in epochs]
-            return Evaluation(str(f["policy"]), list(epochs), **{k: f[k][idx] for k in EVAL_FIELDS})
+            return Evaluation(str(f["policy"]), list(epochs), **{k: f[k][idx] for k in RESULT_FIELDS})
+
+    def _store_part(self, name: str, part) -> None:
+        """Store `part` merged with what eval/<name> holds already."""
+        stored = self._cached(name)
+        self._store(name, part if stored is None else stored.merged(part))
 
     def _store(self, name: str, evaluation):
+        from mjx_tamp.evaluate.results import RESULT_FIELDS
+
         out = self.root / "eval"
         evaluation.write(out / name)
         tmp = out / f"{name}.tmp.npz"
         np.savez(tmp, policy=evaluation.policy, epochs=np.asarray(evaluation.epochs),
-                 **{k: getattr(evaluation, k) for k in EVAL_FIELDS})
+                 **{k: getattr(evaluation, k) for k in RESULT_FIELDS})
         os.replace(tmp, out / f"{name}.npz")
         return evaluation
 

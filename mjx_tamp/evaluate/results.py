@@ -13,7 +13,11 @@ from pathlib import Path
 
 import numpy as np
 
+from mjx_tamp.errors import MjxTampError
 from mjx_tamp.evaluate.rollout import EpisodeResults
+
+
+RESULT_FIELDS = ("success", "final_success", "final_distance_m", "steps", "failed")
 
 
 @dataclass(frozen=True)
@@ -35,6 +39,21 @@ class Evaluation:
 
         return cls(policy, list(epochs), shaped(episodes.reached), shaped(episodes.final_success),
                    shaped(episodes.final_distance_m), shaped(episodes.steps), shaped(episodes.failed))
+
+    def merged(self, other: "Evaluation") -> "Evaluation":
+        """This evaluation and `other`'s checkpoints of the same policy, seeds and instances, in epoch order
+        (`other` wins where both hold a checkpoint)."""
+        if other.policy != self.policy or other.success.shape[1:] != self.success.shape[1:]:
+            raise MjxTampError(f"cannot merge an evaluation of {other.policy} {other.success.shape[1:]} (seeds, "
+                               f"instances) into one of {self.policy} {self.success.shape[1:]}")
+        mine = [c for c, e in enumerate(self.epochs) if e not in other.epochs]
+        epochs = [self.epochs[c] for c in mine] + list(other.epochs)
+        order = np.argsort(epochs, kind="stable")
+
+        def joined(name):
+            return np.concatenate([getattr(self, name)[mine], getattr(other, name)])[order]
+
+        return Evaluation(self.policy, [epochs[i] for i in order], *(joined(f) for f in RESULT_FIELDS))
 
     def summary(self) -> dict:
         return {

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import dataclasses
 import logging
+from collections.abc import Callable
 from pathlib import Path
 
 import jax
@@ -43,15 +44,17 @@ def checkpoint_epochs(run_dir: str | Path) -> list[int]:
 
 
 def evaluate_run(run_dir: str | Path, instances: EvalInstances, backend: str = "mjx", epochs: list[int] | None = None,
-                 horizon: int = HORIZON, seed: int = 0, devices: int | list | None = None) -> Evaluation:
+                 horizon: int = HORIZON, seed: int = 0, devices: int | list | None = None,
+                 on_part: Callable[[Evaluation], None] | None = None) -> Evaluation:
     """All seeds of the run at each of `epochs` (default: every checkpoint) on all instances.
 
     MJX programs split the policies over `devices` (learners.sharding.data_parallel: default all of
     them). The episodes of checkpoint e use the keys split(fold_in(PRNGKey(seed), e), (seeds, N)) on
-    either backend, so on XLA:CPU results depend neither on the device count nor on which checkpoints
-    share a program call; on a GPU another batch shape rounds differently, which flips some
-    contact-sensitive episodes (experiments/BENCHMARKS.md, "Evaluation noise"). For TQC runs the
-    checkpoint numbers are training episodes rather than epochs."""
+    either backend, so on XLA:CPU results do not depend on the device count; but another number of
+    checkpoints per call is another batch shape, which rounds differently (on XLA:CPU too) and moves
+    some contact-sensitive episodes (experiments/BENCHMARKS.md, "Evaluation noise"). For TQC runs the
+    checkpoint numbers are training episodes rather than epochs. `on_part` receives the evaluation of
+    each program call's checkpoints as soon as it is done (to store it before a long run ends)."""
     from mjx_tamp.evaluate.checkpoints import load_policy_checkpoint
 
     saved = checkpoint_epochs(run_dir)
@@ -71,6 +74,8 @@ def evaluate_run(run_dir: str | Path, instances: EvalInstances, backend: str = "
         part = epochs[start:start + group]
         keys = [jax.random.fold_in(jax.random.PRNGKey(seed), e) for e in part]
         parts.append(run([load_policy_checkpoint(run_dir, e).policy_params() for e in part], keys, chunk))
+        if on_part is not None:
+            on_part(Evaluation.from_episodes(policy.name, part, seeds, parts[-1]))
     return Evaluation.from_episodes(policy.name, epochs, seeds, _concat(parts))
 
 

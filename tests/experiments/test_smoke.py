@@ -75,6 +75,46 @@ def test_a_finished_experiment_is_not_redone(smoke):
     assert {p: p.stat().st_mtime_ns for p in stamps} == stamps
 
 
+def test_a_killed_evaluation_keeps_its_finished_calls_and_resumes_with_the_rest(smoke, tmp_path, monkeypatch):
+    import experiments.stages as stages
+    import mjx_tamp.evaluate.run as run
+
+    out, s = smoke
+    copy = tmp_path / "killed"
+    shutil.copytree(out, copy)
+    name = f"bcq_{s.demo_sizes[0]}__eval_1obj"
+    with np.load(out / "eval" / f"{name}.npz") as full:
+        full = dict(full)
+    (copy / "eval" / f"{name}.npz").unlink()
+    monkeypatch.setattr(run, "TARGET_ENVS", s.seeds * s.instances)  # one checkpoint per program call
+    store = stages.Workspace._store_part
+
+    def store_then_die(self, name, part):
+        store(self, name, part)
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(stages.Workspace, "_store_part", store_then_die)
+    ws = stages.Workspace(copy, s, progress=False)
+    run_dir, instances = copy / "runs" / f"bcq_{s.demo_sizes[0]}", copy / "instances" / "eval_1obj.npz"
+    with pytest.raises(KeyboardInterrupt):
+        ws.evaluation(run_dir, instances)
+    first, *rest = [int(e) for e in full["epochs"]]
+    kept = ws._cached(name)
+    assert kept.epochs == [first]
+    monkeypatch.setattr(stages.Workspace, "_store_part", store)
+    asked, evaluate = [], run.evaluate_run
+
+    def recorded(*args, epochs, **kwargs):
+        asked.append(epochs)
+        return evaluate(*args, epochs=epochs, **kwargs)
+
+    monkeypatch.setattr(run, "evaluate_run", recorded)
+    resumed = ws.evaluation(run_dir, instances)
+    assert asked == [rest]
+    assert resumed.epochs == [first, *rest] and resumed.success.shape == full["success"].shape
+    np.testing.assert_array_equal(resumed.final_distance_m[0], kept.final_distance_m[0])  # kept through the merge
+
+
 def test_results_assemble_from_evaluations_without_checkpoints(smoke, tmp_path):
     out, s = smoke
     copy = tmp_path / "brought_back"
