@@ -53,7 +53,7 @@ class Evaluation:
         def joined(name):
             return np.concatenate([getattr(self, name)[mine], getattr(other, name)])[order]
 
-        return Evaluation(self.policy, [epochs[i] for i in order], *(joined(f) for f in RESULT_FIELDS))
+        return Evaluation(self.policy, [epochs[i] for i in order], **{f: joined(f) for f in RESULT_FIELDS})
 
     def summary(self) -> dict:
         return {
