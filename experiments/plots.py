@@ -25,6 +25,8 @@ def band_plot(path: Path, panels: dict[str, dict[str, tuple]], baselines: dict[s
                 continue
             (line,) = ax.plot(x, center, marker="o" if len(x) < 12 else None, label=name)
             ax.fill_between(x, low, high, color=line.get_color(), alpha=0.2)
+        if not lines:
+            ax.text(0.5, 0.5, "not run", transform=ax.transAxes, ha="center", va="center", color="0.5")
         for style, (name, value) in zip(BASELINE_STYLES * 3, baselines.items()):
             ax.axhline(value, color="k", linestyle=style, linewidth=1, label=name)
         if log_x:

@@ -13,6 +13,8 @@ PAPER_TABLE_I = {1: {"IL1k": 56.0, "ORL1k": 55.0, "scripted": 24.0},
                  3: {"IL1k": 54.0, "ORL1k": 57.5, "scripted": 18.0}}
 PAPER_TRANSITIONS = {"100": 8_333, "1k": 83_342, "10k": 825_770}
 PAPER_SCRIPTED = 24.0
+# Scale fields that set hyperparameters rather than sizes: changing them keeps the paper's protocol.
+SETTINGS = {"learner_overrides", "tqc_overrides"}
 
 
 def write_report(root: Path) -> Path:
@@ -21,12 +23,14 @@ def write_report(root: Path) -> Path:
     scale = json.loads((root / "scale.json").read_text())
     preset = json.loads(json.dumps(SCALES[scale["name"]].to_json()))
     changed = {k: v for k, v in scale.items() if preset.get(k) != v}
+    resized = scale["name"] != "paper" or set(changed) - SETTINGS
     parts = [f"# mjx_tamp experiments — scale `{scale['name']}`\n",
              f"{scale['seeds']} seeds per offline configuration, {scale['epochs']} epochs, "
              f"{scale['instances']} evaluation instances per object count. Paper: 20 seeds, 2000 epochs, 100 instances."
              + (f" Changed from the `{scale['name']}` preset: {changed}." if changed else "")
-             + (" **This is not the paper's scale: the numbers test the pipeline, not the method.**"
-                if scale["name"] != "paper" or changed else "") + "\n"]
+             + (" **This is not the paper's scale: the numbers test the pipeline, not the method.**" if resized
+                else " The sizes are the paper's; only these learner settings differ from it." if changed else "")
+             + "\n"]
     if "exp1" in results:
         parts.append(_exp1(results["exp1"]))
     if "exp2" in results:
