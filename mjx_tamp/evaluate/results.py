@@ -8,16 +8,13 @@ from __future__ import annotations
 
 import csv
 import json
-from dataclasses import dataclass
+from dataclasses import dataclass, fields
 from pathlib import Path
 
 import numpy as np
 
 from mjx_tamp.errors import MjxTampError
 from mjx_tamp.evaluate.rollout import EpisodeResults
-
-
-RESULT_FIELDS = ("success", "final_success", "final_distance_m", "steps", "failed")
 
 
 @dataclass(frozen=True)
@@ -90,3 +87,7 @@ class Evaluation:
                                 {"success rate": rates},
                                 xlabel="checkpoint (epoch; TQC: episodes per seed)",
                                 title=f"{self.policy} on {self.success.shape[2]} instances")
+
+
+# The per-episode arrays of an Evaluation, as stored in files.
+RESULT_FIELDS = tuple(f.name for f in fields(Evaluation) if f.name not in ("policy", "epochs"))
