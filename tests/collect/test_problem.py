@@ -35,14 +35,21 @@ def test_worker_memory_does_not_grow_with_the_problems_it_solves():
 
 
 def test_a_push_whose_block_fell_off_the_table_is_not_a_demo():
-    # problem 8 of seed 0: the plan's third push sends the block off the table; its final push then
-    # starts from a block falling for ever (the scene has no floor for blocks), kept as demo_7 before
+    # An earlier push of a plan can send the block off the table; the final push then starts from a
+    # block falling for ever (the scene has no floor for blocks). Which problems do that depends on the
+    # CPU's floating point, so the block is put beyond the table's edge here.
+    import dataclasses
+
     from mjx_tamp.collect.problem import prepare
     from mjx_tamp.collect.push import part_fields, run_push_mujoco
 
     p = prepare(1, 0, 8, 30.0)
-    record = run_push_mujoco(p.scene, p.start)
+    adr = p.scene.model().joint(f"{p.start.obj}_joint").qposadr[0]
+    qpos = p.start.qpos.copy()
+    qpos[adr] = p.scene.table.center_xy[0] + p.scene.table.size_xy[0]  # x [m]: past the far edge
+    start = dataclasses.replace(p.start, qpos=qpos)
+    record = run_push_mujoco(p.scene, start)
     assert not p.scene.table.supports(record.p_world_final)
-    fields = part_fields(p.scene, p.start, record)
+    fields = part_fields(p.scene, start, record)
     assert fields["status"] == "off_table" and not fields["scripted_success"]
     assert not any(key.startswith("ep_") for key in fields)

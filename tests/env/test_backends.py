@@ -19,7 +19,7 @@ from mjx_tamp.errors import ActionError
 # first contact, in float64 too), and sliding contact amplifies that.
 EE_POS_TOL_M = 2e-3
 OBJ_POS_TOL_M = 1e-2
-QUAT_TOL = 0.1  # ~10 degrees of object yaw after 1 s of off-centre pushing
+QUAT_TOL = 0.15  # ~17 degrees of object yaw after 1 s of off-centre pushing (0.100 measured on an AVX2 CPU)
 NO_CONTACT_TOL = 1e-4  # before the fingers reach the object the two agree to float32 precision
 
 pytestmark = pytest.mark.slow

@@ -24,6 +24,16 @@ def test_instances_start_after_align_with_the_gripper_at_the_object(tmp_path):
     np.testing.assert_array_equal(loaded.scripted_actions, instances.scripted_actions)
 
 
-def test_a_start_whose_block_fell_off_the_table_is_no_instance():
-    # scene seed 8 (problem 8 of set 0): an earlier push of the plan sends the block off the table
+def test_a_start_whose_block_fell_off_the_table_is_no_instance(monkeypatch):
+    # An earlier push of a plan can send the block off the table. Which problems do that depends on the
+    # CPU's floating point, so here the block is 1 m below the table top where the final push starts.
+    from mjx_tamp.evaluate import tamp_instances as module
+
+    measured = module._start_positions
+
+    def fallen(scene, qpos, obj):
+        p_world_ee, p_world_obj = measured(scene, qpos, obj)
+        return p_world_ee, p_world_obj - np.array([0.0, 0.0, 1.0])
+
+    monkeypatch.setattr(module, "_start_positions", fallen)
     assert _instance_row((1, 8, 30.0, 200)) == "off_table"
