@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from functools import partial
 from typing import Sequence
 
 import flax.linen as nn
@@ -43,8 +44,8 @@ class LSTM(nn.Module):
     """Stacked LSTM over inputs (..., T, D); carry (h, c), each (layers, ..., hidden).
 
     Gates (i, f, g, o) of one layer share one kernel; the input projection of a whole sequence is one
-    matrix product, and only the recurrent product runs inside the time loop (`unroll`: unroll it,
-    which compiles slower and may run faster on GPUs). Weights and biases ~ U(-1/sqrt(hidden),
+    matrix product, and only the recurrent product runs inside the time loop, forwards and (for the
+    gradient, `_run_layer`) backwards (`unroll`: unroll it, which compiles slower). Weights and biases ~ U(-1/sqrt(hidden),
     1/sqrt(hidden)) as torch.nn.LSTM (whose two biases are summed here).
     """
 
@@ -69,14 +70,58 @@ class LSTM(nn.Module):
         return jnp.moveaxis(xs, 0, -2), (jnp.stack(hs), jnp.stack(cs))
 
 
+@partial(jax.custom_vjp, nondiff_argnums=(3,))
 def _run_layer(projected, w_rec, carry, unroll: bool):
-    """One LSTM layer over time given the input projections (T, ..., 4H)."""
+    """One LSTM layer over time given the input projections (T, ..., 4H): hidden states (T, ..., H) and the
+    final (h, c).
+
+    Its gradient (`_layer_bwd`) runs only the recurrent product backwards in time and forms the gradient
+    of `w_rec` after the loop, as one product over all T steps, where differentiating the scan would add
+    T small products into it inside the loop."""
+    (hs, _, _), final = _layer_scan(projected, w_rec, carry, unroll)
+    return hs, final
+
+
+def _layer_scan(projected, w_rec, carry, unroll: bool):
+    """The forward loop: hidden states, cell states and gate activations (i, f, g, o) over time, and the
+    final (h, c)."""
     def step(carry, x_proj):
         h, c = carry
         i, f, g, o = jnp.split(x_proj + h @ w_rec, 4, axis=-1)
-        c = nn.sigmoid(f) * c + nn.sigmoid(i) * jnp.tanh(g)
-        h = nn.sigmoid(o) * jnp.tanh(c)
-        return (h, c), h
+        i, f, g, o = nn.sigmoid(i), nn.sigmoid(f), jnp.tanh(g), nn.sigmoid(o)
+        c = f * c + i * g
+        h = o * jnp.tanh(c)
+        return (h, c), (h, c, jnp.concatenate([i, f, g, o], axis=-1))
 
-    carry, hs = jax.lax.scan(step, carry, projected, unroll=unroll)
-    return hs, carry
+    final, (hs, cs, gates) = jax.lax.scan(step, carry, projected, unroll=unroll)
+    return (hs, cs, gates), final
+
+
+def _layer_fwd(projected, w_rec, carry, unroll: bool):
+    (hs, cs, gates), final = _layer_scan(projected, w_rec, carry, unroll)
+    return (hs, final), (w_rec, carry, hs, cs, gates)
+
+
+def _layer_bwd(unroll: bool, saved, cotangents):
+    w_rec, (h0, c0), hs, cs, gates = saved
+    ct_hs, (ct_h, ct_c) = cotangents
+    c_prev = jnp.concatenate([c0[None], cs[:-1]])
+
+    def step(carry, xs):
+        dh_next, dc_next = carry
+        ct_h_t, c_t, c_prev_t, gates_t = xs
+        i, f, g, o = jnp.split(gates_t, 4, axis=-1)
+        dh = ct_h_t + dh_next
+        tanh_c = jnp.tanh(c_t)
+        dc = dc_next + dh * o * (1 - tanh_c ** 2)
+        dz = jnp.concatenate([dc * g * i * (1 - i), dc * c_prev_t * f * (1 - f), dc * i * (1 - g ** 2),
+                              dh * tanh_c * o * (1 - o)], axis=-1)  # d loss / d pre-activations
+        return (dz @ w_rec.T, dc * f), dz
+
+    (dh0, dc0), dz = jax.lax.scan(step, (ct_h, ct_c), (ct_hs, cs, c_prev, gates), reverse=True, unroll=unroll)
+    h_prev = jnp.concatenate([h0[None], hs[:-1]])
+    d_w_rec = jnp.einsum("t...h,t...g->hg", h_prev, dz)
+    return dz, d_w_rec, (dh0, dc0)
+
+
+_run_layer.defvjp(_layer_fwd, _layer_bwd)
