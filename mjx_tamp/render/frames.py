@@ -10,6 +10,7 @@ the frame time on OSMesa (software GL), so by default they are drawn on other GL
 from __future__ import annotations
 
 import os
+import sys
 from dataclasses import dataclass
 
 import mujoco
@@ -82,8 +83,11 @@ class FrameRenderer:
 
 
 def _check_gl_backend() -> None:
-    """MuJoCo fixes its GL backend at import: a headless one chosen later (mjx_tamp.gl) is not in use."""
+    """A headless GL backend is in use: MuJoCo fixes it at import, so one chosen later (mjx_tamp.gl) is
+    not; with none and no X display on Linux, MuJoCo would try GLFW windows (which can abort the process)."""
     wanted = os.environ.get("MUJOCO_GL")
+    if wanted is None and sys.platform.startswith("linux") and not os.environ.get("DISPLAY"):
+        raise MjxTampError(f"cannot start the offscreen renderer: {INSTALL_HINT}")
     used = mujoco.GLContext.__module__.rsplit(".", 1)[-1]
     if wanted in ("egl", "osmesa") and used != wanted:
         raise MjxTampError(f"mujoco was imported before mjx_tamp chose the headless GL backend {wanted!r}, so "

@@ -51,6 +51,15 @@ def test_unknown_camera_says_which_exist(scene_state):
         FrameRenderer(model, "nope", H, W)
 
 
+def test_no_headless_backend_and_no_display_is_a_clear_error(scene_state, monkeypatch):
+    # without it MuJoCo falls back to GLFW windows, which can abort the whole process
+    _, model, _ = scene_state
+    monkeypatch.delenv("MUJOCO_GL", raising=False)
+    monkeypatch.delenv("DISPLAY", raising=False)
+    with pytest.raises(Exception, match="libosmesa6"):
+        FrameRenderer(model, "overview", H, W)
+
+
 def test_frame_larger_than_the_default_buffer_and_png(tmp_path, scene_state):
     _, model, data = scene_state
     image = render_frame(model, data, height=500, width=700)
