@@ -45,8 +45,8 @@ class LSTM(nn.Module):
 
     Gates (i, f, g, o) of one layer share one kernel; the input projection of a whole sequence is one
     matrix product, and only the recurrent product runs inside the time loop, forwards and (for the
-    gradient, `_run_layer`) backwards (`unroll`: unroll it, which compiles slower). Weights and biases ~ U(-1/sqrt(hidden),
-    1/sqrt(hidden)) as torch.nn.LSTM (whose two biases are summed here).
+    gradient, `_run_layer`) backwards (`unroll`: unroll it, which compiles slower). Weights and
+    biases ~ U(-1/sqrt(hidden), 1/sqrt(hidden)) as torch.nn.LSTM (whose two biases are summed here).
     """
 
     hidden: int
