@@ -8,9 +8,11 @@
   each other, base vs table), which keeps MJX's contact set small and static.
 
   Base: planar joints base_x, base_y [m] and base_yaw [rad] driven by position servos. The planner only
-  commands differential-drive-feasible paths (turn in place, drive straight). Torso, arm and fingers
-  have position servos (kp after the TIAGo position controllers) and gravity compensation, as the real
-  robot's controllers provide. Arm joints carry armature 0.1 kg m^2 (reflected motor inertia).
+  commands differential-drive-feasible paths (turn in place, drive straight). The yaw servo has no
+  control range: the executor keeps its target continuous, so it grows past a full turn over a long
+  plan (a range of one turn each way had clipped it, and the base stopped facing its goal). Torso,
+  arm and fingers have position servos (kp after the TIAGo position controllers) and gravity
+  compensation, as the real robot's controllers provide. Arm joints carry armature 0.1 kg m^2 (reflected motor inertia).
 -->
 <mujoco model="tiago_mjx_tamp">
   <compiler angle="radian" autolimits="true"/>
@@ -113,7 +115,7 @@
   <actuator>
     <position name="base_x" joint="base_x" kp="100000" kv="6000" ctrlrange="-2.5 2.5"/>
     <position name="base_y" joint="base_y" kp="100000" kv="6000" ctrlrange="-2.5 2.5"/>
-    <position name="base_yaw" joint="base_yaw" kp="20000" kv="800" ctrlrange="-6.2832 6.2832"/>
+    <position name="base_yaw" joint="base_yaw" kp="20000" kv="800"/>
     <position name="torso_lift_joint" joint="torso_lift_joint" kp="30000" dampratio="1" ctrlrange="0 0.35"/>
     <position name="arm_1_joint" joint="arm_1_joint" class="arm" ctrlrange="0 2.74889"/>
     <position name="arm_2_joint" joint="arm_2_joint" class="arm" ctrlrange="-1.5708 1.09083"/>

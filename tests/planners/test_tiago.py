@@ -13,8 +13,9 @@ from planners import build_problem, solve
 from planners.geometry.base_motion import is_diff_drive_feasible
 from planners.geometry.frames import wrap_angle
 from planners.geometry.push_motion import MAX_DQ_RAD, MAX_PUSH_STEPS
-from planners.tiago.executor import Executor
-from planners.tiago.values import BaseConf
+from planners.plan import Step
+from planners.tiago.executor import ExecutionResult, Executor
+from planners.tiago.values import BaseConf, BaseTraj
 
 FAST_SEED = 11  # a 1-block problem the solver settles in about a second
 
@@ -93,3 +94,17 @@ def test_a_floating_block_is_a_malformed_problem(scene):
     floating = dataclasses.replace(obj, p_world_init=(obj.p_world_init[0], obj.p_world_init[1], obj.p_world_init[2] + 0.2))
     with pytest.raises(PlanningError, match="not resting on the table"):
         build_problem(dataclasses.replace(scene, objects=(floating,)))
+
+
+def test_the_base_keeps_turning_past_a_full_turn(scene):
+    """Plans that drive around the table add up more than a full turn of yaw; the servo follows it."""
+    executor = Executor(scene)
+    executor.reset()
+    start = build_problem(scene).values["q0"]
+    turns = np.linspace(0.0, -5.0 * np.pi, 61)  # two and a half turns clockwise, in place
+    path = np.column_stack([np.full_like(turns, start.x), np.full_like(turns, start.y), turns])
+    goal = BaseConf(start.x, start.y, wrap_angle(turns[-1]), start.torso)
+    step = Step("move_base", {"t": BaseTraj(path, start, goal, start.torso)}, "(move_base q0 q1 t)")
+    executor.step(step, ExecutionResult())
+    yaw = executor.data.qpos[executor.base_qpos[2]]
+    assert yaw == pytest.approx(turns[-1], abs=0.05)
