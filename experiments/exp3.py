@@ -5,7 +5,8 @@ Experiment 1 chose.
 Push-skill success (the paper's Table I): every seed on the k-block evaluation instances (MJX),
 median ± 90 % bootstrap CI over seeds; the scripted push is one deterministic policy, so its figure is
 its success rate over the instances, with an interval that resamples instances. Whole-task success:
-TAMP plans executed end to end with each push skill (experiments/whole_task.py). Writes
+TAMP plans executed end to end with each push skill (experiments/whole_task.py), open loop as in the
+paper and, beyond it, solving again after every push that leaves its block off plan. Writes
 exp3/table.csv, exp3/table.md and exp3/results.json. A learned policy the workspace may not train is
 taken from its finished run, else from its cached evaluations and the whole-task records already
 written (a folder brought back without checkpoints); with neither it is left out and listed under
@@ -26,6 +27,7 @@ from experiments.whole_task import run_problems
 from mjx_tamp.evaluate.instances import load_instances
 
 LEARNED = ("bc-rnn", "bcq")
+WHOLE_TASK_RATES = ("task_success", "push_success", "task_success_replanning", "push_success_replanning")
 
 
 def run(ws: Workspace) -> dict:
@@ -58,13 +60,14 @@ def run(ws: Workspace) -> dict:
             elif name in chosen:
                 missing.append(f"{name} on {k} objects")
         records = run_problems(out / f"whole_task_{k}obj.jsonl", k, s.whole_task_problems, s.instance_seed,
-                               s.budget_s, skills, collect_workers())
+                               s.budget_s, skills, collect_workers(), s.whole_task_replans)
         task = _whole_task_rates(records, list(push))
         results["objects"][str(k)] = {"push_success": push, "whole_task": task,
                                       "tamp_solved": float(np.mean([r["solved"] for r in records])),
                                       "instances": load_instances(instances).source}
-        rows += [(k, name, *push[name], task[name]["task_success"], task[name]["push_success"]) for name in push]
-    header = ("objects", "policy", "push_median", "push_ci90_low", "push_ci90_high", "task_success", "task_push_success")
+        rows += [(k, name, *push[name], *(task[name][key] for key in WHOLE_TASK_RATES)) for name in push]
+    header = ("objects", "policy", "push_median", "push_ci90_low", "push_ci90_high", "task_success", "task_push_success",
+              "task_success_replanning", "task_push_success_replanning")
     write_csv(out / "table.csv", header, rows)
     (out / "table.md").write_text(table_markdown(rows))
     (out / "results.json").write_text(json.dumps(results, indent=2) + "\n")
@@ -72,21 +75,30 @@ def run(ws: Workspace) -> dict:
 
 
 def _whole_task_rates(records: list[dict], policies: list[str]) -> dict[str, dict]:
-    """Per policy, over solved problems (and, for learned policies, over their seeds)."""
+    """Per policy, over solved problems (and, for learned policies, over their seeds): open loop and with
+    replanning (NaN where the records hold no replanning runs), and the mean number of replans."""
     out = {}
     for policy in policies:
         runs = [r["skills"][name] for r in records if r["solved"]
                 for name in r["skills"] if name == policy or name.startswith(policy + "/")]
-        out[policy] = {key: float(np.mean([x[key] for x in runs])) if runs else float("nan")
-                       for key in ("task_success", "push_success")}
-        out[policy]["executions"] = len(runs)
+        replanned = [x["replanning"] for x in runs if "replanning" in x]
+        out[policy] = {"executions": len(runs), "replans": _mean(replanned, "replans")}
+        for key in ("task_success", "push_success"):
+            out[policy][key] = _mean(runs, key)
+            out[policy][f"{key}_replanning"] = _mean(replanned, key)
     return out
+
+
+def _mean(runs: list[dict], key: str) -> float:
+    return float(np.mean([x[key] for x in runs])) if runs else float("nan")
 
 
 def table_markdown(rows) -> str:
     lines = ["| objects | policy | push success (median over seeds [90% CI]; scripted: rate over instances) "
-             "| whole-task success | push success in whole task |",
-             "|---|---|---|---|---|"]
-    lines += [f"| {k} | {name} | {100 * m:.1f} [{100 * lo:.1f}, {100 * hi:.1f}] | {100 * t:.1f} | {100 * p:.1f} |"
-              for k, name, m, lo, hi, t, p in rows]
+             "| whole-task success | push success in whole task | whole-task success, replanning "
+             "| push success in whole task, replanning |",
+             "|---|---|---|---|---|---|---|"]
+    lines += [f"| {k} | {name} | {100 * m:.1f} [{100 * lo:.1f}, {100 * hi:.1f}] | "
+              + " | ".join(f"{100 * x:.1f}" for x in rates) + " |"
+              for k, name, m, lo, hi, *rates in rows]
     return "\n".join(lines) + "\n"

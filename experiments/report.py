@@ -101,19 +101,24 @@ def _exp2(r: dict) -> str:
 
 def _exp3(r: dict) -> str:
     lines = ["## Experiment 3 — long horizon (push-skill success, the paper's Table I)\n",
-             _missing(r), "| objects | policy | push success, ours | paper | whole-task success | TAMP solved |",
-             "|---|---|---|---|---|---|"]
+             _missing(r), "| objects | policy | push success, ours | paper | whole-task success | "
+             "whole-task success, replanning | TAMP solved |",
+             "|---|---|---|---|---|---|---|"]
     for k, o in r["objects"].items():
         for name, triple in o["push_success"].items():
             key = "scripted" if name == "scripted" else ("ORL" if name.startswith("ORL") else "IL") + "1k"
             paper = PAPER_TABLE_I.get(int(k), {}).get(key)
             task = o["whole_task"][name]
             lines.append(f"| {k} | {name} | {_ci(triple)} | {paper if paper is not None else '—'} | "
-                         f"{_pct(task['task_success'])} ({task['executions']} runs) | {_pct(o['tamp_solved'])} |")
+                         f"{_pct(task['task_success'])} ({task['executions']} runs) | "
+                         f"{_pct(task['task_success_replanning'])} | {_pct(o['tamp_solved'])} |")
     lines += ["", "The paper's numbers are for IL1k / ORL1k; at other scales the paper column compares the same role.",
               "Paper: learned push success with 2 and 3 objects within a few points of the 1-object rate.\n",
               "The push column starts from the instance sets below, which leave out problems whose final push would "
-              "start misaligned (an earlier open-loop push left the block off plan); the whole task runs every "
-              "problem, so its push rate is about the usable share times the instance rate (BENCHMARKS.md).\n"]
+              "start misaligned (an earlier step of the open-loop plan left the block or the base off plan); the "
+              "whole task runs every solved problem (BENCHMARKS.md).\n",
+              "Whole tasks run open loop, as in the paper, and once more with replanning (beyond the paper): after "
+              "a push that leaves its block off plan, the problem is solved again from the observed state "
+              "(planners/tiago/replan.py).\n"]
     lines += [f"- {k}-object set: {o['instances']}" for k, o in r["objects"].items() if "instances" in o]
     return "\n".join(lines) + "\n"

@@ -44,6 +44,7 @@ class Scale:
     collect_seed: int = 0                  # problems of demonstrations ...
     instance_seed: int = 1                 # ... and of evaluation: disjoint scene seeds
     bootstrap: int = 2000                  # resamples for the 90 % confidence intervals
+    whole_task_replans: int = 3            # whole tasks run once more, solving again after off-plan pushes (0: not)
 
     def to_json(self) -> dict[str, Any]:
         return dataclasses.asdict(self)

@@ -20,6 +20,9 @@ def register(subparsers) -> None:
                    help="push skill for --execute: the scripted push or a trained run (closed loop)")
     p.add_argument("--push-epoch", type=int, help="checkpoint of --push RUN_DIR (default: the latest)")
     p.add_argument("--push-seed-index", type=int, default=0, help="which seed of --push RUN_DIR acts")
+    p.add_argument("--replans", type=int, default=0, metavar="N",
+                   help="for --execute: after a push that leaves its block off plan, solve again from the observed "
+                        "state, at most N times (default 0: open loop, as in the paper)")
     add_json_flag(p)
     p.set_defaults(func=run)
 
@@ -46,15 +49,21 @@ def run(args) -> int:
     if args.execute and plan.solved:
         from mjx_tamp.skills import SkillLibrary
         from planners.tiago.executor import Executor
+        from planners.tiago.replan import execute_with_replanning
 
         library = SkillLibrary(push=args.push, epoch=args.push_epoch, seed_index=args.push_seed_index)
-        result = Executor(scene, push_skill=library.push_factory()).run(plan)
+        executor = Executor(scene, push_skill=library.push_factory())
+        result = execute_with_replanning(executor, plan, args.budget, args.replans, args.seed)
         record["execution"] = {
             "task_success": result.task_success,
             "push_skill": args.push,
             "pushes": [{"obj": p.obj, "error_m": p.error_m, "in_region": p.in_region, "success": p.success} for p in result.pushes],
+            "replans": result.replans,
+            "replan_error": result.replan_error,
         }
         lines.append(f"executed: task {'succeeded' if result.task_success else 'failed'}; pushes: "
-                     + ", ".join(f"{p.obj} {p.error_m * 100:.1f} cm from goal" for p in result.pushes))
+                     + ", ".join(f"{p.obj} {p.error_m * 100:.1f} cm from goal" for p in result.pushes)
+                     + (f"; solved again {result.replans} times" if args.replans else "")
+                     + (f" ({result.replan_error})" if result.replan_error else ""))
     emit(args, record, "\n".join(lines))
     return 0 if plan.solved else NOT_SOLVED_EXIT

@@ -4,7 +4,8 @@ For each seeded problem: solve it (unsolved problems are excluded), execute the 
 scripted skills, and keep the state right after `align` before the final push into the region, the
 push's goal and the scripted push's actions. Pushes longer than the horizon are excluded (the paper's
 200-step limit), and so are starts where the block is off the table or the gripper is not beside it
-(an earlier open-loop push in the same plan left the block away from where the plan expected it).
+(an earlier step of the open-loop plan left the block, or the base, away from where the plan expected
+it).
 """
 
 from __future__ import annotations

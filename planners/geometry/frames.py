@@ -25,6 +25,11 @@ def R_from_quat(quat: np.ndarray) -> np.ndarray:
     return R.reshape(3, 3)
 
 
+def yaw_of(R: np.ndarray) -> float:
+    """The heading [rad] of a frame's x axis about the world z axis."""
+    return float(np.arctan2(R[1, 0], R[0, 0]))
+
+
 def yaw_quat(yaw: float) -> np.ndarray:
     return np.array([np.cos(0.5 * yaw), 0.0, 0.0, np.sin(0.5 * yaw)])
 

@@ -9,7 +9,8 @@ Every skill drives position servos at the 20 Hz control rate (10 physics steps o
   4-iteration solver, friction alone lets the block slide out of the fingers when the arm swings it
   home; the attachment is the documented substitute.)
 - align: the arm to the pre-push configuration beside the block (fingers at the push opening);
-- push: a PushSkill (default ScriptedPush, open loop), then the planned retreat home.
+- push: a PushSkill (default ScriptedPush, open loop), then the planned retreat home (from where
+  the skill left the arm: straight up first, see _retreat).
 Each push's outcome (the block within 5 cm of its goal and inside the region) is recorded.
 An optional observer `on_step(model, data)` sees the state after the reset and after every control
 step (to record frames or trajectories); it must not change `data`.
@@ -25,14 +26,19 @@ import numpy as np
 
 from models.robot import ARM_JOINTS, BASE_JOINTS, EE_SITE, FINGER_JOINTS, TORSO_JOINT
 from models.scene import Scene
-from planners.geometry.frames import R_from_quat, make_T, wrap_angle
+from mjx_tamp.errors import PlanningError
+from planners.geometry.frames import R_from_quat, make_T, wrap_angle, yaw_of
 from planners.geometry.push_motion import CONTROL_HZ, MAX_DQ_RAD
 from planners.plan import Plan, Step
+from planners.tiago.problem import RESTING_TOL_M
 from planners.tiago.skills import PushRequest, PushSkill, ScriptedPush
-from planners.tiago.values import ArmTraj, BaseTraj
-from planners.tiago.world import FINGERS_OPEN_M
+from planners.tiago.streams import TiagoStreams
+from planners.tiago.values import ArmTraj, BaseConf, BaseTraj, ObjPose, WorldState
+from planners.tiago.world import FINGERS_OPEN_M, TiagoWorld
 
 PUSH_SUCCESS_RADIUS_M = 0.05
+ARM_AT_TARGET_RAD = 1e-9  # arm targets this close to a path's first row start on it
+TIPPED_RAD = 0.05  # a block tilted more than this is not resting on a face
 
 
 @dataclass(frozen=True)
@@ -44,6 +50,7 @@ class ExecutionConfig:
     torso_speed_mps: float = 0.1
     settle_steps: int = 10
     grip_steps: int = 20  # closing or opening the fingers [control steps]
+    lift_step_m: float = 0.005  # ee rise per control step off a block where a push skill left the arm
 
 
 @dataclass
@@ -77,6 +84,8 @@ class ExecutionResult:
     pushes: list[PushOutcome] = field(default_factory=list)
     blocks_in_region: dict[str, bool] = field(default_factory=dict)
     control_steps: int = 0
+    replans: int = 0  # attempts to solve again from an observed state (planners.tiago.replan)
+    replan_error: str = ""  # why the latest failed attempt failed, if one did
 
     @property
     def task_success(self) -> bool:
@@ -99,24 +108,43 @@ class Executor:
         self.act_arm = np.array([m.actuator(j).id for j in ARM_JOINTS])
         self.act_fingers = np.array([m.actuator(j).id for j in FINGER_JOINTS])
         self.arm_range = m.actuator_ctrlrange[self.act_arm].copy()
+        self.arm_qpos = np.array([m.joint(j).qposadr[0] for j in ARM_JOINTS])
+        self.base_qpos = np.array([m.joint(j).qposadr[0] for j in BASE_JOINTS])
+        self.torso_qpos = int(m.joint(TORSO_JOINT).qposadr[0])
+        self.arm_dof = np.array([m.joint(j).dofadr[0] for j in ARM_JOINTS])
         self.obj_adr = {o.name: int(m.joint(f"{o.name}_joint").qposadr[0]) for o in scene.objects}
         self.obj_dof = {o.name: int(m.joint(f"{o.name}_joint").dofadr[0]) for o in scene.objects}
         self.ee_site = m.site(EE_SITE).id
         self.held: tuple[str, np.ndarray] | None = None  # (block, T_ee_obj) while attached
+        self._streams: TiagoStreams | None = None  # plans paths home from unplanned push ends (made when needed)
 
     def run(self, plan: Plan) -> ExecutionResult:
         """Reset to the scene's initial state and execute every step of `plan`."""
+        self.reset()
+        result = ExecutionResult()
+        for step in plan.steps:
+            self.step(step, result)
+        self.finish(result)
+        return result
+
+    def reset(self) -> None:
+        """The scene's initial state, nothing held."""
         mujoco.mj_resetDataKeyframe(self.model, self.data, self.model.key("init").id)
         mujoco.mj_forward(self.model, self.data)
         self.held = None
         self._observe()
-        result = ExecutionResult()
-        for step in plan.steps:
-            getattr(self, f"_{step.name}")(step, result)
-            result.skills.append(step.name)
-        for obj in self.scene.objects:
-            result.blocks_in_region[obj.name] = self._in_region(obj.name)
-        return result
+
+    def step(self, step: Step, result: ExecutionResult) -> None:
+        """Execute one plan step from the current state."""
+        getattr(self, f"_{step.name}")(step, result)
+        result.skills.append(step.name)
+
+    def finish(self, result: ExecutionResult) -> None:
+        """Record which blocks end inside the region."""
+        result.blocks_in_region = self.blocks_in_region()
+
+    def blocks_in_region(self) -> dict[str, bool]:
+        return {obj.name: block_in_region(self.scene, self._obj_pos(obj.name)) for obj in self.scene.objects}
 
     # -- skills ------------------------------------------------------------------------------
     def _move_base(self, step: Step, result: ExecutionResult) -> None:
@@ -172,7 +200,47 @@ class Executor:
             n += 1
         self._settle(result)
         result.pushes.append(PushOutcome.measure(self.scene, traj.obj, goal, self._obj_pos(traj.obj), qpos_start, ctrl_start, n))
-        self._arm_along(retreat.path, result)
+        self._retreat(retreat, result)
+
+    def _retreat(self, seg, result: ExecutionResult) -> None:
+        """Along a push's retreat home. The plan's retreat starts where the scripted push ends and keeps
+        clear of the block at its goal. When the push skill left the arm elsewhere (a learned push, or
+        a push cut short), the gripper first rises straight up from where it is to the height of the
+        plan's lift, then goes home along a path planned there around every block where it is (or,
+        when none is found, joins the plan's retreat at the top of its lift). Either way it does not
+        sweep back to the planned push end through the block."""
+        if np.max(np.abs(self.data.ctrl[self.act_arm] - seg.path[0])) <= ARM_AT_TARGET_RAD:
+            self._arm_along(seg.path, result)
+            return
+        scratch = mujoco.MjData(self.model)
+        scratch.qpos[:] = self.data.qpos
+        scratch.qpos[self.arm_qpos] = seg.path[seg.lift_to]
+        mujoco.mj_kinematics(self.model, scratch)
+        self._lift_ee(scratch.site_xpos[self.ee_site, 2] - self.data.site_xpos[self.ee_site, 2], result)
+        path = self._path_home(seg.fingers_m)
+        self._arm_along(seg.path[seg.lift_to:] if path is None else path, result)
+
+    def _path_home(self, fingers_m: float) -> np.ndarray | None:
+        """An arm path home from the current configuration, clear of every block where it is; None
+        when a block is not resting flat (no model of it) or the planner finds none."""
+        try:
+            state = self.observed_state()
+        except PlanningError:
+            return None
+        if self._streams is None:
+            self._streams = TiagoStreams(TiagoWorld(self.scene), np.random.default_rng(self.scene.config.seed))
+        return self._streams.path_home(state.base, self.data.qpos[self.arm_qpos].copy(), dict(state.poses), fingers_m)
+
+    def _lift_ee(self, height_m: float, result: ExecutionResult) -> None:
+        """The ee site straight up by `height_m` from where it is, by differential IK on the arm joints
+        (least-norm joint steps), at most `lift_step_m` per control step."""
+        n = max(1, int(np.ceil(height_m / self.config.lift_step_m)))
+        jacp = np.zeros((3, self.model.nv))
+        for _ in range(n):
+            mujoco.mj_jacSite(self.model, self.data, jacp, None, self.ee_site)
+            dq = np.linalg.lstsq(jacp[:, self.arm_dof], np.array([0.0, 0.0, height_m / n]), rcond=None)[0]
+            self.data.ctrl[self.act_arm] = np.clip(self.data.ctrl[self.act_arm] + dq, self.arm_range[:, 0], self.arm_range[:, 1])
+            self._control_step(result)
 
     # -- servo helpers -----------------------------------------------------------------------
     def _control_step(self, result: ExecutionResult) -> None:
@@ -202,8 +270,7 @@ class Executor:
         return make_T(self.data.site_xpos[self.ee_site].copy(), self.data.site_xmat[self.ee_site].reshape(3, 3).copy())
 
     def _T_world_obj(self, name: str) -> np.ndarray:
-        adr = self.obj_adr[name]
-        return make_T(self.data.qpos[adr:adr + 3].copy(), R_from_quat(self.data.qpos[adr + 3:adr + 7]))
+        return make_T(*self.block_frame(name))
 
     def _settle(self, result: ExecutionResult) -> None:
         for _ in range(self.config.settle_steps):
@@ -248,12 +315,31 @@ class Executor:
             self.data.ctrl[self.act_torso] = start + s * (height_m - start)
             self._control_step(result)
 
+    def observed_state(self) -> WorldState:
+        """The base and the blocks as they are in the simulation (blocks put exactly at their resting
+        height); PlanningError for a block that is not resting flat on the table."""
+        table = self.scene.table
+        base = self.data.qpos[self.base_qpos]
+        poses = {}
+        for spec in self.scene.objects:
+            p_world, R = self.block_frame(spec.name)
+            z_resting = table.top_z + 0.5 * spec.size_m[2]
+            tilt = float(np.arccos(np.clip(R[2, 2], -1.0, 1.0)))
+            if tilt > TIPPED_RAD or abs(p_world[2] - z_resting) > RESTING_TOL_M or not table.supports(p_world):
+                raise PlanningError(f"{spec.name} is not resting flat on the table (centre {np.round(p_world, 4).tolist()} m, "
+                                    f"tilted {tilt:.2f} rad): no plan can start from this state")
+            p_world[2] = z_resting
+            poses[spec.name] = ObjPose(spec.name, p_world, yaw_of(R))
+        return WorldState(BaseConf(*map(float, base), float(self.data.qpos[self.torso_qpos])), poses)
+
+    def block_frame(self, name: str) -> tuple[np.ndarray, np.ndarray]:
+        """Block `name`'s centre [m] and rotation matrix in the world frame."""
+        adr = self.obj_adr[name]
+        return self.data.qpos[adr:adr + 3].copy(), R_from_quat(self.data.qpos[adr + 3:adr + 7])
+
     def _obj_pos(self, name: str) -> np.ndarray:
         adr = self.obj_adr[name]
         return self.data.qpos[adr:adr + 3].copy()
-
-    def _in_region(self, name: str) -> bool:
-        return block_in_region(self.scene, self._obj_pos(name))
 
 
 def block_in_region(scene: Scene, p_world: np.ndarray) -> bool:

@@ -9,6 +9,8 @@ pushed into the central region in one push from anywhere.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+
 import numpy as np
 
 from models.scene import Scene
@@ -16,23 +18,30 @@ from mjx_tamp.errors import PlanningError
 from planners.pddl import Atom, Literal, load_domain, load_streams
 from planners.problem import Problem
 from planners.tiago.streams import StreamConfig, TiagoStreams
-from planners.tiago.values import ObjPose
+from planners.tiago.values import ObjPose, WorldState
 from planners.tiago.world import TiagoWorld
 
 RESTING_TOL_M = 1e-3
 
 
-def build_problem(scene: Scene, seed: int | None = None, config: StreamConfig = StreamConfig()) -> Problem:
-    """The problem for `scene`; streams sample with `seed` (default: the scene's seed)."""
+def build_problem(scene: Scene, seed: int | Sequence[int] | None = None, config: StreamConfig = StreamConfig(),
+                  state: WorldState | None = None) -> Problem:
+    """The problem for `scene` from `state` (default: the scene's initial state); streams sample with
+    `seed` (default: the scene's seed)."""
     world = TiagoWorld(scene)
     rng = np.random.default_rng(scene.config.seed if seed is None else seed)
     streams = TiagoStreams(world, rng, config)
-    values = {"table": "table", "region": "region", "q0": world.base_init}
+    if state is None:
+        state = WorldState(world.base_init, {o.name: ObjPose(o.name, np.array(o.p_world_init, float), o.yaw_init)
+                                             for o in scene.objects})
+    values = {"table": "table", "region": "region", "q0": state.base}
     init = [Atom("handempty", ()), Atom("canmove", ()), Atom("bconf", ("q0",)), Atom("atbconf", ("q0",))]
     goal = []
     for i, spec in enumerate(scene.objects):
         obj, pose_name = spec.name, f"pinit{i}"
-        pose = ObjPose(obj, np.array(spec.p_world_init, float), spec.yaw_init)
+        if obj not in state.poses:
+            raise PlanningError(f"the state has no pose for {obj} (it has {sorted(state.poses)}): give every block of the scene")
+        pose = state.poses[obj]
         _check_resting(scene, spec, pose)
         values[obj], values[pose_name] = obj, pose
         init += [
@@ -57,5 +66,5 @@ def _check_resting(scene: Scene, spec, pose: ObjPose) -> None:
     if abs(pose.p_world[2] - z_resting) > RESTING_TOL_M or not on_table:
         raise PlanningError(
             f"{spec.name} at {pose.p_world.tolist()} is not resting on the table (its centre should be at "
-            f"z = {z_resting:.4f} m inside the table top): fix the scene"
+            f"z = {z_resting:.4f} m inside the table top): fix the scene or the state"
         )

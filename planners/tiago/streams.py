@@ -173,7 +173,7 @@ class TiagoStreams:
         push = t1.push
         fingers = self.config.push_fingers_m
         retreat = self._retreat(base, push.path[-1], {obj: p2}, fingers)
-        yield None if retreat is None else (self._traj("push", obj, base, (push, Segment(retreat, fingers))),)
+        yield None if retreat is None else (self._traj("push", obj, base, (push, Segment(retreat[0], fingers, lift_to=retreat[1]))),)
 
     def plan_base_motion(self, q1: BaseConf, q2: BaseConf) -> Iterator[tuple | None]:
         limit = BASE_LIMIT_M - 0.3
@@ -332,17 +332,22 @@ class TiagoStreams:
         return None if transit is None else (np.vstack([transit, descent[1:]]), len(transit) - 1)
 
     def _retreat(self, base, q_contact, obstacles, fingers_m):
-        """Arm path contact pose -> straight up -> home, or None."""
+        """Arm path contact pose -> straight up -> home and the row where the lift ends, or None."""
         w = self.world
         solved = self._solve(base, self._lifted(w.ee_pose_at(base, q_contact)), w.arm_ik_joints, q_contact)
         if solved is None:
             return None
-        ok = w.arm_checker(base, fingers_m, obstacles)
         lift = interpolate(q_contact, solved[1], JOINT_STEP_RAD)
-        if not path_is_valid(ok, lift):
+        if not path_is_valid(w.arm_checker(base, fingers_m, obstacles), lift):
             return None
-        transit = plan_joint_path(ok, solved[1], w.home_arm, w.arm_lower, w.arm_upper, self._time_limit(self.config.rrt_time_s), JOINT_STEP_RAD, self._seed())
-        return None if transit is None else np.vstack([lift, transit[1:]])
+        transit = self.path_home(base, solved[1], obstacles, fingers_m)
+        return None if transit is None else (np.vstack([lift, transit[1:]]), len(lift) - 1)
+
+    def path_home(self, base: BaseConf, arm: np.ndarray, obstacles: dict[str, ObjPose], fingers_m: float) -> np.ndarray | None:
+        """Arm path from `arm` to home at `base`, clear of the `obstacles` blocks, or None."""
+        w = self.world
+        ok = w.arm_checker(base, fingers_m, obstacles)
+        return plan_joint_path(ok, arm, w.home_arm, w.arm_lower, w.arm_upper, self._time_limit(self.config.rrt_time_s), JOINT_STEP_RAD, self._seed())
 
     def _grasp_traj(self, obj: str, pose: ObjPose, grasp: Grasp, base: BaseConf, q_grasp: np.ndarray) -> ArmTraj | None:
         """One arm path home -> grasp serves pick (approach open, back holding) and place (approach

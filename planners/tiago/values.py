@@ -3,6 +3,7 @@ the name says otherwise; arm configurations are the 7 arm joints [rad]."""
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass
 
 import numpy as np
@@ -50,6 +51,15 @@ class BaseConf:
 
 
 @dataclass(frozen=True, eq=False)
+class WorldState:
+    """Where a plan starts: the base and every block resting on the table, the arm at home, the
+    hand empty."""
+
+    base: BaseConf
+    poses: Mapping[str, ObjPose]  # by block name
+
+
+@dataclass(frozen=True, eq=False)
 class Segment:
     """Arm joint path (N, 7) at a fixed base, fingers at `fingers_m`, carrying `held` (the block and
     T_ee_obj) or nothing. Rows from `contact_from` on are the straight last approach to a block."""
@@ -58,6 +68,7 @@ class Segment:
     fingers_m: float
     held: tuple[str, np.ndarray] | None = None
     contact_from: int | None = None
+    lift_to: int | None = None  # a push's retreat: rows up to this one lift the gripper straight off the block
 
 
 @dataclass(frozen=True, eq=False)

@@ -56,8 +56,10 @@ def test_experiment_3_table_covers_every_object_count_and_skill(smoke):
     assert {(int(r["objects"]), r["policy"]) for r in rows} == {
         (k, p) for k in s.objects for p in ("scripted", f"IL{s.exp3_demos}", f"ORL{s.exp3_demos}")}
     for k in s.objects:
-        lines = (out / "exp3" / f"whole_task_{k}obj.jsonl").read_text().splitlines()
-        assert sorted(json.loads(line)["problem"] for line in lines) == list(range(s.whole_task_problems))
+        records = [json.loads(line) for line in (out / "exp3" / f"whole_task_{k}obj.jsonl").read_text().splitlines()]
+        assert sorted(r["problem"] for r in records) == list(range(s.whole_task_problems))
+        runs = [x for r in records if r["solved"] for x in r["skills"].values()]
+        assert all(0 <= x["replanning"]["replans"] <= s.whole_task_replans for x in runs)  # and closed loop
         with np.load(out / "eval" / f"scripted__eval_{k}obj.npz") as f:  # a rate over instances, not their median
             scripted_rate = float(f["success"].mean())
         row = next(r for r in rows if int(r["objects"]) == k and r["policy"] == "scripted")

@@ -17,3 +17,9 @@ def test_plan_not_solved_exits_3(capsys):
 
 def test_plan_rejects_impossible_scenes(capsys):
     assert main(["plan", "--objects", "9", "--json"]) == 2
+
+
+def test_plan_executes_with_replanning(capsys):
+    assert main(["plan", "--objects", "1", "--seed", "11", "--budget", "20", "--execute", "--replans", "2", "--json"]) == 0
+    execution = json.loads(capsys.readouterr().out)["execution"]
+    assert 0 <= execution["replans"] <= 2 and len(execution["pushes"]) >= 1
