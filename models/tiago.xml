@@ -12,7 +12,8 @@
   control range: the executor keeps its target continuous, so it grows past a full turn over a long
   plan (a range of one turn each way had clipped it, and the base stopped facing its goal). Torso,
   arm and fingers have position servos (kp after the TIAGo position controllers) and gravity
-  compensation, as the real robot's controllers provide. Arm joints carry armature 0.1 kg m^2 (reflected motor inertia).
+  compensation, as the real robot's controllers provide. Arm joints carry armature 0.1 kg m^2
+  (reflected motor inertia).
 -->
 <mujoco model="tiago_mjx_tamp">
   <compiler angle="radian" autolimits="true"/>
