@@ -76,13 +76,17 @@ def run(ws: Workspace) -> dict:
 
 def _whole_task_rates(records: list[dict], policies: list[str]) -> dict[str, dict]:
     """Per policy, over solved problems (and, for learned policies, over their seeds): open loop and with
-    replanning (NaN where the records hold no replanning runs), and the mean number of replans."""
+    replanning (NaN where the records hold no replanning runs), the mean number of replans, and the
+    fraction of replanning runs in which a replan failed (a block tipped or off the table, or no plan
+    within the budget; NaN for records written before they kept the reason)."""
     out = {}
     for policy in policies:
         runs = [r["skills"][name] for r in records if r["solved"]
                 for name in r["skills"] if name == policy or name.startswith(policy + "/")]
         replanned = [x["replanning"] for x in runs if "replanning" in x]
-        out[policy] = {"executions": len(runs), "replans": _mean(replanned, "replans")}
+        failed = [bool(x["replan_error"]) for x in replanned if "replan_error" in x]
+        out[policy] = {"executions": len(runs), "replans": _mean(replanned, "replans"),
+                       "replan_failed": float(np.mean(failed)) if failed else float("nan")}
         for key in ("task_success", "push_success"):
             out[policy][key] = _mean(runs, key)
             out[policy][f"{key}_replanning"] = _mean(replanned, key)

@@ -119,6 +119,11 @@ def _exp3(r: dict) -> str:
               "whole task runs every solved problem (BENCHMARKS.md).\n",
               "Whole tasks run open loop, as in the paper, and once more with replanning (beyond the paper): after "
               "a push that leaves its block off plan, the problem is solved again from the observed state "
-              "(planners/tiago/replan.py).\n"]
-    lines += [f"- {k}-object set: {o['instances']}" for k, o in r["objects"].items() if "instances" in o]
+              "(planners/tiago/replan.py). A replan fails when a block has tipped or left the table (the state "
+              "cannot be planned from) or no plan is found within the budget; the rest of the plan then runs open "
+              "loop. Replanning runs with a failed replan:\n"]
+    lines += [f"- {k} objects: " + ", ".join(f"{name} {_pct(task.get('replan_failed', float('nan')))} %"
+                                            for name, task in o["whole_task"].items())
+              for k, o in r["objects"].items()]
+    lines += ["", *(f"- {k}-object set: {o['instances']}" for k, o in r["objects"].items() if "instances" in o)]
     return "\n".join(lines) + "\n"

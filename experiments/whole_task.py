@@ -29,7 +29,7 @@ def run_problems(path: Path, n_objects: int, problems: int, seed: int, budget_s:
     skills: name → SkillLibrary fields (mjx_tamp.skills). A record holds `solved`, `max_replans`, and
     per skill `task_success` (every block in the region) and `push_success` (the last push into the
     region), open loop, and with `max_replans` > 0 the same with replanning under `replanning`, with
-    the number of `replans`."""
+    the number of `replans` and `replan_error` (why the latest failed replan failed, "" if none did)."""
     done = _read(path)
     todo = [j for j in range(problems)
             if j not in done or done[j]["solved"] and (not set(skills) <= set(done[j]["skills"])
@@ -82,7 +82,8 @@ def _solve_and_execute(args) -> dict:
             record["skills"][name] = _outcome(Executor(scene, push_skill=factory).run(plan))
             if max_replans:
                 replanned = execute_with_replanning(Executor(scene, push_skill=factory), plan, budget_s, max_replans, scene_seed)
-                record["skills"][name]["replanning"] = _outcome(replanned) | {"replans": replanned.replans}
+                record["skills"][name]["replanning"] = _outcome(replanned) | {"replans": replanned.replans,
+                                                                               "replan_error": replanned.replan_error}
     return record
 
 

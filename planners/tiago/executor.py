@@ -144,7 +144,7 @@ class Executor:
         result.blocks_in_region = self.blocks_in_region()
 
     def blocks_in_region(self) -> dict[str, bool]:
-        return {obj.name: block_in_region(self.scene, self._obj_pos(obj.name)) for obj in self.scene.objects}
+        return {obj.name: block_in_region(self.scene, self.block_frame(obj.name)[0]) for obj in self.scene.objects}
 
     # -- skills ------------------------------------------------------------------------------
     def _move_base(self, step: Step, result: ExecutionResult) -> None:
@@ -199,7 +199,7 @@ class Executor:
             self._control_step(result)
             n += 1
         self._settle(result)
-        result.pushes.append(PushOutcome.measure(self.scene, traj.obj, goal, self._obj_pos(traj.obj), qpos_start, ctrl_start, n))
+        result.pushes.append(PushOutcome.measure(self.scene, traj.obj, goal, self.block_frame(traj.obj)[0], qpos_start, ctrl_start, n))
         self._retreat(retreat, result)
 
     def _retreat(self, seg, result: ExecutionResult) -> None:
@@ -336,10 +336,6 @@ class Executor:
         """Block `name`'s centre [m] and rotation matrix in the world frame."""
         adr = self.obj_adr[name]
         return self.data.qpos[adr:adr + 3].copy(), R_from_quat(self.data.qpos[adr + 3:adr + 7])
-
-    def _obj_pos(self, name: str) -> np.ndarray:
-        adr = self.obj_adr[name]
-        return self.data.qpos[adr:adr + 3].copy()
 
 
 def block_in_region(scene: Scene, p_world: np.ndarray) -> bool:

@@ -59,7 +59,8 @@ def test_experiment_3_table_covers_every_object_count_and_skill(smoke):
         records = [json.loads(line) for line in (out / "exp3" / f"whole_task_{k}obj.jsonl").read_text().splitlines()]
         assert sorted(r["problem"] for r in records) == list(range(s.whole_task_problems))
         runs = [x for r in records if r["solved"] for x in r["skills"].values()]
-        assert all(0 <= x["replanning"]["replans"] <= s.whole_task_replans for x in runs)  # and closed loop
+        assert all(0 <= x["replanning"]["replans"] <= s.whole_task_replans and isinstance(x["replanning"]["replan_error"], str)
+                   for x in runs)  # and closed loop, with why a replan failed ("" if none did)
         with np.load(out / "eval" / f"scripted__eval_{k}obj.npz") as f:  # a rate over instances, not their median
             scripted_rate = float(f["success"].mean())
         row = next(r for r in rows if int(r["objects"]) == k and r["policy"] == "scripted")
