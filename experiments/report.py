@@ -122,8 +122,8 @@ def _exp3(r: dict) -> str:
               "(planners/tiago/replan.py). A replan fails when a block has tipped or left the table (the state "
               "cannot be planned from) or no plan is found within the budget; the rest of the plan then runs open "
               "loop. Replanning runs with a failed replan:\n"]
-    lines += [f"- {k} objects: " + ", ".join(f"{name} {_pct(task.get('replan_failed', float('nan')))} %"
-                                            for name, task in o["whole_task"].items())
+    lines += [f"- {k}-object tasks: " + ", ".join(f"{name} {_pct(task.get('replan_failed', float('nan')))} %"
+                                                  for name, task in o["whole_task"].items())
               for k, o in r["objects"].items()]
     lines += ["", *(f"- {k}-object set: {o['instances']}" for k, o in r["objects"].items() if "instances" in o)]
     return "\n".join(lines) + "\n"
