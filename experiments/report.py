@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import math
 from pathlib import Path
 
 from experiments.scales import SCALES
@@ -119,11 +120,13 @@ def _exp3(r: dict) -> str:
               "whole task runs every solved problem (BENCHMARKS.md).\n",
               "Whole tasks run open loop, as in the paper, and once more with replanning (beyond the paper): after "
               "a push that leaves its block off plan, the problem is solved again from the observed state "
-              "(planners/tiago/replan.py). A replan fails when a block has tipped or left the table (the state "
-              "cannot be planned from) or no plan is found within the budget; the rest of the plan then runs open "
-              "loop. Replanning runs with a failed replan:\n"]
-    lines += [f"- {k}-object tasks: " + ", ".join(f"{name} {_pct(task.get('replan_failed', float('nan')))} %"
-                                                  for name, task in o["whole_task"].items())
-              for k, o in r["objects"].items()]
+              "(planners/tiago/replan.py), with a block that tipped onto a side planned as it lies. A replan fails "
+              "when a block leans on something or has left the table (the state cannot be planned from) or no plan "
+              "is found within the budget; the rest of the plan then runs open loop. Replanning runs with a failed "
+              "replan:\n"]
+    failed = {k: {name: task["replan_failed"] for name, task in o["whole_task"].items()
+                  if not math.isnan(task.get("replan_failed", math.nan))} for k, o in r["objects"].items()}
+    lines += [f"- {k}-object tasks: " + ", ".join(f"{name} {_pct(x)} %" for name, x in rates.items())
+              for k, rates in failed.items() if rates] or ["- none on record (no replanning runs, or records that predate the reasons)"]
     lines += ["", *(f"- {k}-object set: {o['instances']}" for k, o in r["objects"].items() if "instances" in o)]
     return "\n".join(lines) + "\n"

@@ -28,8 +28,9 @@ def run_problems(path: Path, n_objects: int, problems: int, seed: int, budget_s:
 
     skills: name → SkillLibrary fields (mjx_tamp.skills). A record holds `solved`, `max_replans`, and
     per skill `task_success` (every block in the region) and `push_success` (the last push into the
-    region), open loop, and with `max_replans` > 0 the same with replanning under `replanning`, with
-    the number of `replans` and `replan_error` (why the latest failed replan failed, "" if none did)."""
+    region) and `pushes_tipped` (pushes that left their block tipped, PushOutcome.tipped), open loop,
+    and with `max_replans` > 0 the same with replanning under `replanning`, with the number of
+    `replans` and `replan_error` (why the latest failed replan failed, "" if none did)."""
     done = _read(path)
     todo = [j for j in range(problems)
             if j not in done or done[j]["solved"] and (not set(skills) <= set(done[j]["skills"])
@@ -89,4 +90,5 @@ def _solve_and_execute(args) -> dict:
 
 def _outcome(result) -> dict:
     final = [p for p in result.pushes if p.goal_in_region]
-    return {"task_success": result.task_success, "push_success": bool(final and final[-1].success)}
+    return {"task_success": result.task_success, "push_success": bool(final and final[-1].success),
+            "pushes_tipped": sum(p.tipped for p in result.pushes)}

@@ -30,8 +30,33 @@ def yaw_of(R: np.ndarray) -> float:
     return float(np.arctan2(R[1, 0], R[0, 0]))
 
 
-def yaw_quat(yaw: float) -> np.ndarray:
-    return np.array([np.cos(0.5 * yaw), 0.0, 0.0, np.sin(0.5 * yaw)])
+def quat_of(R: np.ndarray) -> np.ndarray:
+    quat = np.empty(4)
+    mujoco.mju_mat2Quat(quat, np.ascontiguousarray(R, dtype=float).ravel())
+    return quat
+
+
+def _face_up(axis: int, sign: float) -> np.ndarray:
+    """The quarter-turn rotation taking body axis `sign` * e_axis to world z (about a horizontal axis)."""
+    v = sign * np.eye(3)[axis]
+    if axis == 2:
+        return np.eye(3) if sign > 0 else np.diag([1.0, -1.0, -1.0])
+    k = np.cross(v, (0.0, 0.0, 1.0))
+    K = np.array([[0.0, -k[2], k[1]], [k[2], 0.0, -k[0]], [-k[1], k[0], 0.0]])
+    return np.rint(np.eye(3) + K + K @ K)  # Rodrigues' formula at a right angle
+
+
+FACES_UP = {(axis, sign): _face_up(axis, sign) for axis in range(3) for sign in (1.0, -1.0)}
+
+
+def resting_frame(R_world_obj: np.ndarray) -> tuple[np.ndarray, float, float]:
+    """Split a box's orientation into the face it rests on and a heading: R_world_obj ≈ rot_z(yaw) @ R_rest,
+    R_rest the quarter-turn rotation (FACES_UP) that takes the body axis nearest world up to z.
+    Returns (R_rest, yaw [rad], tilt [rad] of that axis from world up)."""
+    up = R_world_obj[2]  # the world z components of the body axes
+    axis = int(np.argmax(np.abs(up)))
+    R_rest = FACES_UP[(axis, float(np.sign(up[axis])))]
+    return R_rest, yaw_of(R_world_obj @ R_rest.T), float(np.arccos(np.clip(abs(up[axis]), 0.0, 1.0)))
 
 
 def wrap_angle(a: float) -> float:

@@ -1,7 +1,8 @@
 """Samplers for block tasks: placements on a rectangle, top grasps, and push alignments.
 
-Frames: world z is up; a block's frame is at its centre with z up; the gripper frame ("ee") has z
-pointing out of the fingers (approach) and y along the finger opening.
+Frames: world z is up; a block's frame here is its resting frame, at its centre with z up (the body
+frame of a block standing upright; `resting_size` gives the extents of one resting on another face);
+the gripper frame ("ee") has z pointing out of the fingers (approach) and y along the finger opening.
 """
 
 from __future__ import annotations
@@ -11,6 +12,12 @@ import numpy as np
 from planners.geometry.frames import make_T, rot_z
 
 R_EE_DOWN = np.diag([1.0, -1.0, -1.0])  # gripper pointing down, ee x along world x
+
+
+def resting_size(size_m, R_rest: np.ndarray) -> np.ndarray:
+    """Extents [m] along the resting frame's axes of a box of body extents `size_m` resting on the face
+    that the quarter-turn rotation `R_rest` (body to resting frame) turns down."""
+    return np.abs(R_rest) @ np.asarray(size_m, float)
 
 
 def footprint_half_extent(size_m, yaw: float) -> np.ndarray:

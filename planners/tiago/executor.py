@@ -11,7 +11,8 @@ Every skill drives position servos at the 20 Hz control rate (10 physics steps o
 - align: the arm to the pre-push configuration beside the block (fingers at the push opening);
 - push: a PushSkill (default ScriptedPush, open loop), then the planned retreat home (from where
   the skill left the arm: straight up first, see _retreat).
-Each push's outcome (the block within 5 cm of its goal and inside the region) is recorded.
+Each push's outcome (the block within 5 cm of its goal and inside the region, and how far it tipped)
+is recorded.
 An optional observer `on_step(model, data)` sees the state after the reset and after every control
 step (to record frames or trajectories); it must not change `data`.
 """
@@ -27,7 +28,8 @@ import numpy as np
 from models.robot import ARM_JOINTS, BASE_JOINTS, EE_SITE, FINGER_JOINTS, TORSO_JOINT
 from models.scene import Scene
 from mjx_tamp.errors import PlanningError
-from planners.geometry.frames import R_from_quat, make_T, wrap_angle, yaw_of
+from planners.geometry.frames import R_from_quat, make_T, resting_frame, wrap_angle
+from planners.geometry.samplers import resting_size
 from planners.geometry.push_motion import CONTROL_HZ, MAX_DQ_RAD
 from planners.plan import Plan, Step
 from planners.tiago.problem import RESTING_TOL_M
@@ -38,7 +40,7 @@ from planners.tiago.world import FINGERS_OPEN_M, TiagoWorld
 
 PUSH_SUCCESS_RADIUS_M = 0.05
 ARM_AT_TARGET_RAD = 1e-9  # arm targets this close to a path's first row start on it
-TIPPED_RAD = 0.05  # a block tilted more than this is not resting on a face
+TIPPED_RAD = 0.05  # a block tilted more than this from its nearest face-down orientation is not resting on a face
 
 
 @dataclass(frozen=True)
@@ -64,13 +66,19 @@ class PushOutcome:
     qpos_start: np.ndarray  # after align: where a learned push would start
     ctrl_start: np.ndarray
     steps: int
+    tilt_rad: float = float("nan")  # between world up and the block axis that was up before the push (NaN: not measured)
 
     @classmethod
     def measure(cls, scene: Scene, obj: str, p_world_goal: np.ndarray, p_world_final: np.ndarray,
-                qpos_start: np.ndarray, ctrl_start: np.ndarray, steps: int) -> "PushOutcome":
+                qpos_start: np.ndarray, ctrl_start: np.ndarray, steps: int, tilt_rad: float = float("nan")) -> "PushOutcome":
         """The outcome of a push of `obj` toward `p_world_goal` that left it at `p_world_final`."""
         return cls(obj, p_world_goal.copy(), p_world_final.copy(), float(np.linalg.norm(p_world_final[:2] - p_world_goal[:2])),
-                   block_in_region(scene, p_world_final), scene.region.contains_xy(p_world_goal[:2]), qpos_start, ctrl_start, steps)
+                   block_in_region(scene, p_world_final), scene.region.contains_xy(p_world_goal[:2]), qpos_start, ctrl_start,
+                   steps, tilt_rad)
+
+    @property
+    def tipped(self) -> bool:
+        return self.tilt_rad > TIPPED_RAD
 
     @property
     def success(self) -> bool:
@@ -112,6 +120,7 @@ class Executor:
         self.base_qpos = np.array([m.joint(j).qposadr[0] for j in BASE_JOINTS])
         self.torso_qpos = int(m.joint(TORSO_JOINT).qposadr[0])
         self.arm_dof = np.array([m.joint(j).dofadr[0] for j in ARM_JOINTS])
+        self.specs = {o.name: o for o in scene.objects}
         self.obj_adr = {o.name: int(m.joint(f"{o.name}_joint").qposadr[0]) for o in scene.objects}
         self.obj_dof = {o.name: int(m.joint(f"{o.name}_joint").dofadr[0]) for o in scene.objects}
         self.ee_site = m.site(EE_SITE).id
@@ -187,6 +196,7 @@ class Executor:
         goal = step.args["p2"].p_world
         request = PushRequest(traj.obj, goal.copy(), push.path)
         qpos_start, ctrl_start = self.data.qpos.copy(), self.data.ctrl.copy()
+        R_start = self.block_frame(traj.obj)[1]
         skill = self.push_skill()
         skill.start(self.model, self.data, request)
         n = 0
@@ -199,7 +209,9 @@ class Executor:
             self._control_step(result)
             n += 1
         self._settle(result)
-        result.pushes.append(PushOutcome.measure(self.scene, traj.obj, goal, self.block_frame(traj.obj)[0], qpos_start, ctrl_start, n))
+        p_world_final, R_final = self.block_frame(traj.obj)
+        result.pushes.append(PushOutcome.measure(self.scene, traj.obj, goal, p_world_final, qpos_start, ctrl_start, n,
+                                                 tipped_by(R_start, R_final)))
         self._retreat(retreat, result)
 
     def _retreat(self, seg, result: ExecutionResult) -> None:
@@ -222,7 +234,7 @@ class Executor:
 
     def _path_home(self, fingers_m: float) -> np.ndarray | None:
         """An arm path home from the current configuration, clear of every block where it is; None
-        when a block is not resting flat (no model of it) or the planner finds none."""
+        when a block is not resting on a face (no model of it) or the planner finds none."""
         try:
             state = self.observed_state()
         except PlanningError:
@@ -316,21 +328,24 @@ class Executor:
             self._control_step(result)
 
     def observed_state(self) -> WorldState:
-        """The base and the blocks as they are in the simulation (blocks put exactly at their resting
-        height); PlanningError for a block that is not resting flat on the table."""
-        table = self.scene.table
+        """The base and the blocks as they are in the simulation, each on the face it rests on (a
+        block tipped over rests on a side), put exactly at its resting height; PlanningError for a
+        block that is not resting on a face on the table (leaning, or off the table)."""
         base = self.data.qpos[self.base_qpos]
-        poses = {}
-        for spec in self.scene.objects:
-            p_world, R = self.block_frame(spec.name)
-            z_resting = table.top_z + 0.5 * spec.size_m[2]
-            tilt = float(np.arccos(np.clip(R[2, 2], -1.0, 1.0)))
-            if tilt > TIPPED_RAD or abs(p_world[2] - z_resting) > RESTING_TOL_M or not table.supports(p_world):
-                raise PlanningError(f"{spec.name} is not resting flat on the table (centre {np.round(p_world, 4).tolist()} m, "
-                                    f"tilted {tilt:.2f} rad): no plan can start from this state")
-            p_world[2] = z_resting
-            poses[spec.name] = ObjPose(spec.name, p_world, yaw_of(R))
+        poses = {spec.name: self.resting_pose(spec.name) for spec in self.scene.objects}
         return WorldState(BaseConf(*map(float, base), float(self.data.qpos[self.torso_qpos])), poses)
+
+    def resting_pose(self, name: str) -> ObjPose:
+        """Block `name`'s pose as it rests on the table (see observed_state)."""
+        table, spec = self.scene.table, self.specs[name]
+        p_world, R = self.block_frame(name)
+        R_rest, yaw, tilt = resting_frame(R)
+        z_resting = table.top_z + 0.5 * resting_size(spec.size_m, R_rest)[2]
+        if tilt > TIPPED_RAD or abs(p_world[2] - z_resting) > RESTING_TOL_M or not table.supports(p_world):
+            raise PlanningError(f"{spec.name} is not resting on a face on the table (centre {np.round(p_world, 4).tolist()} m, "
+                                f"{tilt:.2f} rad from its nearest face-down orientation): no plan can start from this state")
+        p_world[2] = z_resting
+        return ObjPose(spec.name, p_world, yaw, R_rest)
 
     def block_frame(self, name: str) -> tuple[np.ndarray, np.ndarray]:
         """Block `name`'s centre [m] and rotation matrix in the world frame."""
@@ -341,6 +356,12 @@ class Executor:
 def block_in_region(scene: Scene, p_world: np.ndarray) -> bool:
     """A block's centre at `p_world` [m] is inside the goal region, above the table top."""
     return bool(scene.region.contains_xy(p_world[:2]) and p_world[2] > scene.table.top_z)
+
+
+def tipped_by(R_world_start: np.ndarray, R_world_final: np.ndarray) -> float:
+    """Angle [rad] between world up and the block axis that was nearest up at the start."""
+    up_obj = resting_frame(R_world_start)[0][2]  # that axis in the block's frame: the resting rotation's last row
+    return float(np.arccos(np.clip(R_world_final[2] @ up_obj, -1.0, 1.0)))
 
 
 def _timed(path: np.ndarray, max_step_m: float, max_step_rad: float) -> list[np.ndarray]:

@@ -15,6 +15,7 @@ import numpy as np
 
 from models.scene import Scene
 from mjx_tamp.errors import PlanningError
+from planners.geometry.samplers import resting_size
 from planners.pddl import Atom, Literal, load_domain, load_streams
 from planners.problem import Problem
 from planners.tiago.streams import StreamConfig, TiagoStreams
@@ -30,10 +31,10 @@ def build_problem(scene: Scene, seed: int | Sequence[int] | None = None, config:
     `seed` (default: the scene's seed)."""
     world = TiagoWorld(scene)
     rng = np.random.default_rng(scene.config.seed if seed is None else seed)
-    streams = TiagoStreams(world, rng, config)
     if state is None:
         state = WorldState(world.base_init, {o.name: ObjPose(o.name, np.array(o.p_world_init, float), o.yaw_init)
                                              for o in scene.objects})
+    streams = TiagoStreams(world, rng, config, {name: pose.rest for name, pose in state.poses.items()})
     values = {"table": "table", "region": "region", "q0": state.base}
     init = [Atom("handempty", ()), Atom("canmove", ()), Atom("bconf", ("q0",)), Atom("atbconf", ("q0",))]
     goal = []
@@ -42,7 +43,8 @@ def build_problem(scene: Scene, seed: int | Sequence[int] | None = None, config:
         if obj not in state.poses:
             raise PlanningError(f"the state has no pose for {obj} (it has {sorted(state.poses)}): give every block of the scene")
         pose = state.poses[obj]
-        _check_resting(scene, spec, pose)
+        size = resting_size(spec.size_m, pose.rest)
+        _check_resting(scene, spec.name, size, pose)
         values[obj], values[pose_name] = obj, pose
         init += [
             Atom("graspable" if spec.graspable else "alignable", (obj,)),
@@ -53,18 +55,18 @@ def build_problem(scene: Scene, seed: int | Sequence[int] | None = None, config:
             Atom("atpose", (obj, pose_name)),
             Atom("supported", (obj, pose_name, "table")),
         ]
-        if scene.region.contains_xy(pose.p_world[:2], spec.size_m[:2]):
+        if scene.region.contains_xy(pose.p_world[:2], size[:2]):
             init.append(Atom("supported", (obj, pose_name, "region")))
         goal.append(Literal(Atom("on", (obj, "region"))))
     return Problem(load_domain(), load_streams(), streams.functions(), values, tuple(init), tuple(goal), context=world)
 
 
-def _check_resting(scene: Scene, spec, pose: ObjPose) -> None:
+def _check_resting(scene: Scene, name: str, size_m: np.ndarray, pose: ObjPose) -> None:
     table = scene.table
-    z_resting = table.top_z + 0.5 * spec.size_m[2]
+    z_resting = table.top_z + 0.5 * size_m[2]
     on_table = np.all(np.abs(pose.p_world[:2] - np.asarray(table.center_xy)) <= 0.5 * np.asarray(table.size_xy))
     if abs(pose.p_world[2] - z_resting) > RESTING_TOL_M or not on_table:
         raise PlanningError(
-            f"{spec.name} at {pose.p_world.tolist()} is not resting on the table (its centre should be at "
+            f"{name} at {pose.p_world.tolist()} is not resting on the table (its centre should be at "
             f"z = {z_resting:.4f} m inside the table top): fix the scene or the state"
         )

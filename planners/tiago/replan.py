@@ -4,13 +4,14 @@ block off plan.
 The paper executes TAMP plans open loop (`Executor.run`), so a push that leaves its block away from
 the pose the plan pushed it to spoils every later step that relies on that pose (the next `align`
 misses the block). Here, after every push, the block's observed pose is compared with the planned
-one. When it is more than REPLAN_TOL_M away, or turned more than REPLAN_TOL_RAD (modulo a quarter
-turn: the blocks are square), and some block is still outside the region, the rest of the plan is
-dropped and the problem is solved again from the observed state: the base where it stands, every
-block where it rests, the same goal (blocks already in the region satisfy it). At most
-`max_replans` times. When the state cannot be planned from (a block tipped over or off the table)
-or no plan is found within the budget, the rest of the current plan runs open loop, as without
-replanning, and the result says why.
+one. When it is more than REPLAN_TOL_M away, turned more than REPLAN_TOL_RAD (modulo the turns that
+map its footprint onto itself: a quarter turn standing up, a half turn on a side) or tipped, and some
+block is still outside the region, the rest of the plan is dropped and the problem is solved again
+from the observed state: the base where it stands, every block where it rests and on the face it
+rests on (a tipped block lies on a side), the same goal (blocks already in the region satisfy it). At
+most `max_replans` times. When the state cannot be planned from (a block leaning on something or off
+the table) or no plan is found within the budget, the rest of the current plan runs open loop, as
+without replanning, and the result says why.
 """
 
 from __future__ import annotations
@@ -18,7 +19,8 @@ from __future__ import annotations
 import numpy as np
 
 from mjx_tamp.errors import PlanningError
-from planners.geometry.frames import wrap_angle, yaw_of
+from planners.geometry.frames import wrap_angle
+from planners.geometry.samplers import resting_size
 from planners.plan import Plan, Step
 from planners.solver import solve
 from planners.tiago.executor import ExecutionResult, Executor
@@ -60,8 +62,16 @@ def execute_with_replanning(executor: Executor, plan: Plan, budget_s: float, max
 
 
 def _off_plan(executor: Executor, push: Step) -> bool:
-    """The block of `push` is farther from the pose the plan pushed it to than the tolerances."""
+    """The block of `push` is farther from the pose the plan pushed it to than the tolerances, or not
+    resting on the face the plan has it on."""
     planned: ObjPose = push.args["p2"]
-    p_world, R = executor.block_frame(planned.obj)
-    turn = abs(wrap_angle(4.0 * (yaw_of(R) - planned.yaw))) / 4.0  # modulo a quarter turn
-    return float(np.linalg.norm(p_world[:2] - planned.p_world[:2])) > REPLAN_TOL_M or turn > REPLAN_TOL_RAD
+    try:
+        pose = executor.resting_pose(planned.obj)
+    except PlanningError:  # leaning, or off the table
+        return True
+    if not np.array_equal(pose.rest, planned.rest):
+        return True
+    footprint = resting_size(executor.specs[planned.obj].size_m, pose.rest)[:2]
+    symmetric_turns = 4.0 if np.isclose(footprint[0], footprint[1]) else 2.0  # per full turn
+    turn = abs(wrap_angle(symmetric_turns * (pose.yaw - planned.yaw))) / symmetric_turns
+    return float(np.linalg.norm(pose.p_world[:2] - planned.p_world[:2])) > REPLAN_TOL_M or turn > REPLAN_TOL_RAD

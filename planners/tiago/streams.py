@@ -7,7 +7,7 @@ queries with a time limit), so the solver's budget holds.
 
 from __future__ import annotations
 
-from collections.abc import Iterator
+from collections.abc import Iterator, Mapping
 from dataclasses import dataclass
 
 import numpy as np
@@ -15,9 +15,11 @@ import numpy as np
 from planners.deadline import remaining_s
 from planners.geometry.arm_motion import interpolate, path_is_valid, plan_joint_path
 from planners.geometry.base_motion import plan_base_path
+from planners.geometry.frames import make_T
 from planners.geometry.push_motion import MAX_PUSH_STEPS, attached_target, joint_interpolation, push_step_count
 from planners.geometry.samplers import (
-    extent_along, footprint_half_extent, push_alignment, push_approaches, push_direction, sample_placement, top_grasps,
+    extent_along, footprint_half_extent, push_alignment, push_approaches, push_direction, resting_size, sample_placement,
+    top_grasps,
 )
 from planners.tiago.values import Alignment, ArmTraj, BaseConf, BaseTraj, Grasp, ObjPose, Segment
 from planners.tiago.world import BASE_LIMIT_M, FINGERS_OPEN_M, TiagoWorld
@@ -63,10 +65,15 @@ class StreamConfig:
 
 
 class TiagoStreams:
-    def __init__(self, world: TiagoWorld, rng: np.random.Generator, config: StreamConfig = StreamConfig()):
+    """`rests`: the face each block rests on in this problem (ObjPose.rest; blocks not named stand
+    upright). No skill turns a block onto another face, so every pose a stream makes keeps it."""
+
+    def __init__(self, world: TiagoWorld, rng: np.random.Generator, config: StreamConfig = StreamConfig(),
+                 rests: Mapping[str, np.ndarray] | None = None):
         self.world = world
         self.rng = rng
         self.config = config
+        self.rests = dict(rests or {})
         scene = world.scene
         self.areas = {
             "table": (scene.table.center_xy, scene.table.size_xy, config.table_margin_m),
@@ -81,17 +88,16 @@ class TiagoStreams:
     # -- samplers ----------------------------------------------------------------------------
     def sample_pose(self, obj: str, area: str) -> Iterator[tuple | None]:
         center, size, margin = self.areas[area]
-        spec = self.world.objects[obj]
         while True:
-            sample = sample_placement(self.rng, spec.size_m, center, size, self.world.support_z, None, margin)
-            yield None if sample is None else (ObjPose(obj, *sample),)
+            sample = sample_placement(self.rng, self._size(obj), center, size, self.world.support_z, None, margin)
+            yield None if sample is None else (self._pose(obj, sample),)
 
     def sample_push_goal(self, obj: str, p1: ObjPose, area: str) -> Iterator[tuple | None]:
         """Into the region: the nearest of a few uniform samples that some base could push to from
         p1 (short pushes reach and succeed more often); on the table: a stop within push range
         that can be pushed to and from which the region can. The block keeps its yaw (it moves as if
         attached to the gripper)."""
-        cfg, spec = self.config, self.world.objects[obj]
+        cfg, block_size = self.config, self._size(obj)
         center, size, margin = self.areas[area]
         into_region = area == "region"
         n_candidates = cfg.goal_candidates if into_region else 1
@@ -99,12 +105,12 @@ class TiagoStreams:
             candidates = []
             for _ in range(cfg.sample_tries):
                 if into_region:
-                    sample = sample_placement(self.rng, spec.size_m, center, size, self.world.support_z, p1.yaw, cfg.goal_margin_m)
+                    sample = sample_placement(self.rng, block_size, center, size, self.world.support_z, p1.yaw, cfg.goal_margin_m)
                 else:
-                    sample = self._sample_stop(spec, p1)
+                    sample = self._sample_stop(block_size, p1)
                 if sample is None:
                     continue
-                goal = ObjPose(obj, *sample)
+                goal = self._pose(obj, sample)
                 if self._push_reachable(p1, goal) and (into_region or self._region_reachable_from(goal)):
                     candidates.append(goal)
                     if len(candidates) == n_candidates:
@@ -115,19 +121,20 @@ class TiagoStreams:
             yield (min(candidates, key=lambda g: np.linalg.norm(g.p_world[:2] - p1.p_world[:2])),)
 
     def sample_grasp(self, obj: str) -> Iterator[tuple]:
-        cfg, spec, gripper = self.config, self.world.objects[obj], self.world.gripper
-        depth = min(-gripper.palm_front_m - cfg.palm_clearance_m, spec.size_m[2] - gripper.tip_m - cfg.fingertip_clearance_m)
-        grasps = top_grasps(spec.size_m, depth, cfg.max_grasp_width_m)
+        cfg, size, gripper = self.config, self._size(obj), self.world.gripper
+        depth = min(-gripper.palm_front_m - cfg.palm_clearance_m, size[2] - gripper.tip_m - cfg.fingertip_clearance_m)
+        grasps = top_grasps(size, depth, cfg.max_grasp_width_m)  # T_rest_ee
+        T_obj_rest = make_T(np.zeros(3), self._rest(obj).T)
         for k in self.rng.permutation(len(grasps)):
-            yield (Grasp(obj, grasps[k]),)
+            yield (Grasp(obj, T_obj_rest @ grasps[k]),)
 
     def sample_align(self, obj: str, p1: ObjPose, p2: ObjPose) -> Iterator[tuple]:
         """Pushes with the gripper pointing down, then horizontal across the push (which IK reaches
         less often), each both ways round."""
         if np.linalg.norm(p2.p_world[:2] - p1.p_world[:2]) < 1e-3:
             return
-        cfg, spec, gripper = self.config, self.world.objects[obj], self.world.gripper
-        height = spec.size_m[2]
+        cfg, size, gripper = self.config, self._size(obj), self.world.gripper
+        height = size[2]
         down_height = max(gripper.tip_m + cfg.fingertip_clearance_m, height + cfg.palm_clearance_m + gripper.palm_front_m)
         approaches = push_approaches(push_direction(p1.p_world, p2.p_world))
         options = [(approaches[0], down_height, 0.0)]
@@ -137,7 +144,7 @@ class TiagoStreams:
         for k in order:
             approach, ee_height, shift = options[k // 2]
             T = push_alignment(
-                p1.p_world, p1.yaw, p2.p_world, spec.size_m, approach, gripper.finger_radius_m + cfg.push_gap_m,
+                p1.p_world, p1.yaw, p2.p_world, size, approach, gripper.finger_radius_m + cfg.push_gap_m,
                 ee_height, self.world.support_z, shift, flip=bool(k % 2),
             )
             yield (Alignment(obj, p1, p2, T),)
@@ -272,23 +279,33 @@ class TiagoStreams:
         pointing_down = T_world_ee[2, 2] < -0.5
         return self.config.reach_down_m if pointing_down else self.config.reach_side_m
 
-    def _sample_stop(self, spec, p1: ObjPose):
-        """A table pose for the block at a push distance from p1, or None."""
+    def _rest(self, obj: str) -> np.ndarray:
+        return self.rests.get(obj, np.eye(3))
+
+    def _size(self, obj: str) -> np.ndarray:
+        """Block `obj`'s extents [m] along its resting frame's axes."""
+        return resting_size(self.world.objects[obj].size_m, self._rest(obj))
+
+    def _pose(self, obj: str, sample: tuple[np.ndarray, float]) -> ObjPose:
+        """A sampled (centre, yaw) of `obj`, on the face it rests on."""
+        return ObjPose(obj, *sample, self._rest(obj))
+
+    def _sample_stop(self, block_size: np.ndarray, p1: ObjPose):
+        """A table pose for the block (extents `block_size`) at a push distance from p1, or None."""
         center, size, margin = self.areas["table"]
         lo, hi = self.config.stop_distance_m
         r, psi = self.rng.uniform(lo, hi), self.rng.uniform(-np.pi, np.pi)
         p = p1.p_world.copy()
         p[:2] += r * np.array([np.cos(psi), np.sin(psi)])
-        half = 0.5 * np.asarray(size) - margin - footprint_half_extent(spec.size_m, p1.yaw)
+        half = 0.5 * np.asarray(size) - margin - footprint_half_extent(block_size, p1.yaw)
         return (p, p1.yaw) if np.all(np.abs(p[:2] - np.asarray(center)) <= half) else None
 
     def _push_reachable(self, p1: ObjPose, p2: ObjPose) -> bool:
         """Whether some base position clear of the table has both ends of the push from p1 to p2
         within the gripper's reach (a cheap planar test before any IK)."""
         cfg, w = self.config, self.world
-        spec = w.objects[p1.obj]
         d = push_direction(p1.p_world, p2.p_world)
-        start = p1.p_world[:2] - d * (extent_along(spec.size_m, p1.yaw, d) + cfg.push_gap_m)
+        start = p1.p_world[:2] - d * (extent_along(self._size(p1.obj), p1.yaw, d) + cfg.push_gap_m)
         end = start + p2.p_world[:2] - p1.p_world[:2]
         lo, hi = cfg.reach_filter_m
         r = self.rng.uniform(lo, hi, cfg.reach_filter_samples)
@@ -302,10 +319,10 @@ class TiagoStreams:
 
     def _region_reachable_from(self, p1: ObjPose) -> bool:
         center, size, _ = self.areas["region"]
-        spec = self.world.objects[p1.obj]
+        block_size = self._size(p1.obj)
         for _ in range(self.config.goal_candidates):
-            sample = sample_placement(self.rng, spec.size_m, center, size, self.world.support_z, p1.yaw, self.config.goal_margin_m)
-            if sample is not None and self._push_reachable(p1, ObjPose(p1.obj, *sample)):
+            sample = sample_placement(self.rng, block_size, center, size, self.world.support_z, p1.yaw, self.config.goal_margin_m)
+            if sample is not None and self._push_reachable(p1, self._pose(p1.obj, sample)):
                 return True
         return False
 

@@ -4,7 +4,7 @@ the name says otherwise; arm configurations are the 7 arm joints [rad]."""
 from __future__ import annotations
 
 from collections.abc import Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -13,13 +13,21 @@ from planners.geometry.frames import make_T, rot_z
 
 @dataclass(frozen=True, eq=False)
 class ObjPose:
+    """A block resting on a face: R_world_obj = rot_z(yaw) @ rest (frames.resting_frame); `rest` is
+    the identity for a block standing upright, as every block starts."""
+
     obj: str
     p_world: np.ndarray  # block centre [m]
     yaw: float  # [rad]
+    rest: np.ndarray = field(default_factory=lambda: np.eye(3))
+
+    @property
+    def R_world_obj(self) -> np.ndarray:
+        return rot_z(self.yaw) @ self.rest
 
     @property
     def T_world_obj(self) -> np.ndarray:
-        return make_T(self.p_world, rot_z(self.yaw))
+        return make_T(self.p_world, self.R_world_obj)
 
 
 @dataclass(frozen=True, eq=False)

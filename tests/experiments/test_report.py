@@ -2,7 +2,7 @@
 
 import json
 
-from experiments.report import write_report
+from experiments.report import _exp3, write_report
 from experiments.scales import SCALES, with_overrides
 
 
@@ -26,3 +26,19 @@ def test_a_learner_setting_keeps_the_paper_sizes_and_is_named(tmp_path):
 def test_a_changed_size_is_not_the_paper_scale(tmp_path):
     header = _header(tmp_path, {"seeds": "3"})
     assert "'seeds': 3" in header and "not the paper's scale" in header
+
+
+def _exp3_results(replan_failed: dict[str, float]) -> dict:
+    task = {"task_success": 0.9, "executions": 10, "task_success_replanning": 0.95}
+    return {"objects": {"1": {"push_success": {name: (0.8, 0.7, 0.9) for name in replan_failed},
+                              "whole_task": {name: task | {"replan_failed": x} for name, x in replan_failed.items()},
+                              "tamp_solved": 1.0}}}
+
+
+def test_the_failed_replan_lines_leave_out_what_was_not_measured():
+    lines = _exp3(_exp3_results({"scripted": 0.25, "ORL1k": float("nan")})).splitlines()
+    assert "- 1-object tasks: scripted 25.0 %" in lines
+    assert not any("nan" in line for line in lines)
+    lines = _exp3(_exp3_results({"scripted": float("nan")})).splitlines()
+    assert "- none on record (no replanning runs, or records that predate the reasons)" in lines
+    assert not any("nan" in line for line in lines)

@@ -61,6 +61,8 @@ def test_experiment_3_table_covers_every_object_count_and_skill(smoke):
         runs = [x for r in records if r["solved"] for x in r["skills"].values()]
         assert all(0 <= x["replanning"]["replans"] <= s.whole_task_replans and isinstance(x["replanning"]["replan_error"], str)
                    for x in runs)  # and closed loop, with why a replan failed ("" if none did)
+        assert all(isinstance(y["pushes_tipped"], int) and y["pushes_tipped"] >= 0
+                   for x in runs for y in (x, x["replanning"]))  # tipped blocks counted, open and closed loop
         with np.load(out / "eval" / f"scripted__eval_{k}obj.npz") as f:  # a rate over instances, not their median
             scripted_rate = float(f["success"].mean())
         row = next(r for r in rows if int(r["objects"]) == k and r["policy"] == "scripted")

@@ -4,11 +4,11 @@ import pytest
 from planners.geometry.arm_motion import plan_joint_path, shortcut
 from planners.geometry.base_motion import diff_drive_path, is_diff_drive_feasible, plan_base_path
 from planners.geometry.collision import CollisionChecker, planning_model
-from planners.geometry.frames import make_T, rot_z
+from planners.geometry.frames import FACES_UP, make_T, resting_frame, rot_z, wrap_angle
 from planners.geometry.ik import SiteIk
 from planners.geometry.push_motion import MAX_DQ_RAD, attached_target, joint_interpolation, push_step_count
 from planners.geometry.samplers import (
-    footprint_half_extent, push_alignment, push_approaches, sample_placement, top_grasps,
+    footprint_half_extent, push_alignment, push_approaches, resting_size, sample_placement, top_grasps,
 )
 from tests.planners.conftest import ARM_PAIRS
 
@@ -123,6 +123,22 @@ def test_placements_lie_inside_the_area():
         assert np.all(np.abs(p[:2]) + footprint_half_extent(size, yaw) <= 0.135 - 0.01 + 1e-9)
         assert p[2] == pytest.approx(0.65)
     assert sample_placement(rng, (0.5, 0.5, 0.1), (0, 0), (0.27, 0.27), 0.6) is None
+
+
+def test_a_box_on_any_face_splits_into_that_face_and_a_heading():
+    rng = np.random.default_rng(0)
+    for (axis, sign), R_rest in FACES_UP.items():
+        assert np.linalg.det(R_rest) == pytest.approx(1.0)
+        np.testing.assert_allclose(R_rest @ (sign * np.eye(3)[axis]), [0, 0, 1])  # that axis turned up
+        for yaw in rng.uniform(-np.pi, np.pi, 4):
+            R = rot_z(yaw) @ R_rest
+            found, yaw_found, tilt = resting_frame(R)
+            np.testing.assert_array_equal(found, R_rest)
+            assert wrap_angle(yaw_found - yaw) == pytest.approx(0.0, abs=1e-9) and tilt == pytest.approx(0.0, abs=1e-6)
+    c, s = np.cos(0.2), np.sin(0.2)
+    leaning = np.array([[1.0, 0.0, 0.0], [0.0, c, -s], [0.0, s, c]])  # 0.2 rad about x
+    assert resting_frame(leaning)[2] == pytest.approx(0.2)
+    np.testing.assert_allclose(resting_size((0.07, 0.08, 0.10), FACES_UP[(0, 1.0)]), [0.10, 0.08, 0.07])
 
 
 def test_top_grasps_point_down_at_the_block():

@@ -1,14 +1,16 @@
 """Execution off plan: the retreat after a push that ends short, the observed state, planning from
 it, and solving again after a push that leaves its block off plan."""
 
+import mujoco
 import numpy as np
 import pytest
 
 from models import SceneConfig, build_scene
 from mjx_tamp.errors import PlanningError
 from planners import build_problem, solve
-from planners.tiago.executor import Executor
-from planners.tiago.replan import execute_with_replanning
+from planners.geometry.frames import FACES_UP, R_from_quat, quat_of, rot_z
+from planners.tiago.executor import ExecutionResult, Executor, tipped_by
+from planners.tiago.replan import _off_plan, execute_with_replanning
 from planners.tiago.skills import ScriptedPush
 from planners.tiago.values import WorldState
 
@@ -61,17 +63,58 @@ def test_the_observed_initial_state_is_the_scenes(scene):
     assert pose.yaw == pytest.approx(start["pinit0"].yaw, abs=1e-6)
 
 
-def test_a_tipped_or_fallen_block_is_no_state_to_plan_from(scene):
+def _lay_down(executor, quat, z_m):
+    """Block obj_0 put at its place turned by `quat`, its centre at `z_m`, then left to settle."""
+    executor.reset()
+    adr = executor.obj_adr["obj_0"]
+    executor.data.qpos[adr + 2] = z_m
+    executor.data.qpos[adr + 3:adr + 7] = quat
+    mujoco.mj_forward(executor.model, executor.data)
+    mujoco.mj_step(executor.model, executor.data, nstep=50)
+
+
+def test_a_block_tipped_onto_a_side_is_planned_from_as_it_lies(scene):
+    executor = Executor(scene)
+    _lay_down(executor, (np.cos(np.pi / 4), np.sin(np.pi / 4), 0.0, 0.0), scene.table.top_z + 0.035)  # body y up
+    pose = executor.observed_state().poses["obj_0"]
+    np.testing.assert_array_equal(pose.rest, FACES_UP[(1, 1.0)])
+    assert pose.p_world[2] == pytest.approx(scene.table.top_z + 0.035)  # half the 7 cm side
+    plan = solve(build_problem(scene, state=executor.observed_state()), budget_s=20)
+    assert plan.solved, plan.reason
+    result = ExecutionResult()
+    for step in plan.steps:
+        executor.step(step, result)
+    executor.finish(result)
+    (push,) = result.pushes
+    assert result.task_success and push.success and not push.tipped, (push.error_m, push.tilt_rad)
+
+
+def test_a_leaning_or_fallen_block_is_no_state_to_plan_from(scene):
     executor = Executor(scene)
     executor.reset()
     adr = executor.obj_adr["obj_0"]
-    executor.data.qpos[adr + 3:adr + 7] = (np.cos(np.pi / 4), np.sin(np.pi / 4), 0.0, 0.0)  # on its side
-    with pytest.raises(PlanningError, match="obj_0 is not resting flat on the table"):
+    executor.data.qpos[adr + 3:adr + 7] = (np.cos(0.25), np.sin(0.25), 0.0, 0.0)  # leaning 0.5 rad
+    with pytest.raises(PlanningError, match="obj_0 is not resting on a face on the table"):
         executor.observed_state()
     executor.reset()
     executor.data.qpos[adr + 2] -= 1.0  # below the table top
-    with pytest.raises(PlanningError, match="not resting flat"):
+    with pytest.raises(PlanningError, match="not resting on a face"):
         executor.observed_state()
+
+
+def test_a_push_that_tips_its_block_is_off_plan_and_says_so(scene, plan):
+    push = plan.steps[-1]
+    executor = Executor(scene)
+    executor.reset()
+    planned = push.args["p2"]
+    adr = executor.obj_adr["obj_0"]
+    executor.data.qpos[adr:adr + 3] = planned.p_world
+    executor.data.qpos[adr + 3:adr + 7] = quat_of(rot_z(planned.yaw + 0.5 * np.pi))  # standing, a quarter turn round
+    assert not _off_plan(executor, push)
+    executor.data.qpos[adr + 3:adr + 7] = (0.0, 1.0, 0.0, 0.0)  # upside down, where the plan put it
+    assert _off_plan(executor, push)
+    assert tipped_by(np.eye(3), rot_z(0.4)) == pytest.approx(0.0, abs=1e-9)
+    assert tipped_by(np.eye(3), R_from_quat(np.array([np.cos(np.pi / 4), np.sin(np.pi / 4), 0.0, 0.0]))) == pytest.approx(np.pi / 2)
 
 
 def test_a_state_without_every_block_is_a_clear_error(scene):
