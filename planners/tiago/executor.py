@@ -9,8 +9,9 @@ Every skill drives position servos at the 20 Hz control rate (10 physics steps o
   4-iteration solver, friction alone lets the block slide out of the fingers when the arm swings it
   home; the attachment is the documented substitute.)
 - align: the arm to the pre-push configuration beside the block (fingers at the push opening);
-- push: a PushSkill (default ScriptedPush, open loop), then the planned retreat home (from where
-  the skill left the arm: straight up first, see _retreat).
+- push: a PushSkill (default ScriptedPush, open loop), then the planned retreat home (or, when the
+  skill left the arm or the block off plan, straight up and home around the blocks where they are:
+  see _retreat).
 Each push's outcome (the block within 5 cm of its goal and inside the region, and how far it tipped)
 is recorded.
 An optional observer `on_step(model, data)` sees the state after the reset and after every control
@@ -41,6 +42,8 @@ from planners.tiago.world import FINGERS_OPEN_M, TiagoWorld
 PUSH_SUCCESS_RADIUS_M = 0.05
 ARM_AT_TARGET_RAD = 1e-9  # arm targets this close to a path's first row start on it
 TIPPED_RAD = 0.05  # a block tilted more than this from its nearest face-down orientation is not resting on a face
+ON_PLAN_TOL_M = 0.01  # a block's centre this close to where the plan put it (in the plane) is on plan
+ON_PLAN_TOL_RAD = 0.15  # and turned at most this far from the planned yaw
 
 
 @dataclass(frozen=True)
@@ -212,16 +215,17 @@ class Executor:
         p_world_final, R_final = self.block_frame(traj.obj)
         result.pushes.append(PushOutcome.measure(self.scene, traj.obj, goal, p_world_final, qpos_start, ctrl_start, n,
                                                  tipped_by(R_start, R_final)))
-        self._retreat(retreat, result)
+        self._retreat(retreat, result, self.rests_as_planned(step.args["p2"]))
 
-    def _retreat(self, seg, result: ExecutionResult) -> None:
+    def _retreat(self, seg, result: ExecutionResult, block_on_plan: bool) -> None:
         """Along a push's retreat home. The plan's retreat starts where the scripted push ends and keeps
-        clear of the block at its goal. When the push skill left the arm elsewhere (a learned push, or
-        a push cut short), the gripper first rises straight up from where it is to the height of the
-        plan's lift, then goes home along a path planned there around every block where it is (or,
-        when none is found, joins the plan's retreat at the top of its lift). Either way it does not
-        sweep back to the planned push end through the block."""
-        if np.max(np.abs(self.data.ctrl[self.act_arm] - seg.path[0])) <= ARM_AT_TARGET_RAD:
+        clear of the block at its goal; it is followed when the arm and the block are there. When the
+        push skill left the arm elsewhere (a learned push, or a push cut short) or the block off plan
+        (the plan's retreat may sweep through it and tip it over), the gripper first rises straight up
+        from where it is to the height of the plan's lift, then goes home along a path planned there
+        around every block where it is (_path_home; when none is found, it joins the plan's retreat at
+        the top of its lift). Either way it does not sweep back to the planned push end through the block."""
+        if block_on_plan and np.max(np.abs(self.data.ctrl[self.act_arm] - seg.path[0])) <= ARM_AT_TARGET_RAD:
             self._arm_along(seg.path, result)
             return
         scratch = mujoco.MjData(self.model)
@@ -233,15 +237,21 @@ class Executor:
         self._arm_along(seg.path[seg.lift_to:] if path is None else path, result)
 
     def _path_home(self, fingers_m: float) -> np.ndarray | None:
-        """An arm path home from the current configuration, clear of every block where it is; None
-        when a block is not resting on a face (no model of it) or the planner finds none."""
+        """An arm path home from the current configuration around every block where it is, keeping the
+        transit clearance from them where it can (the arm lags its servo targets); None when a block is
+        not resting on a face (no model of it) or the planner finds none."""
         try:
             state = self.observed_state()
         except PlanningError:
             return None
         if self._streams is None:
             self._streams = TiagoStreams(TiagoWorld(self.scene), np.random.default_rng(self.scene.config.seed))
-        return self._streams.path_home(state.base, self.data.qpos[self.arm_qpos].copy(), dict(state.poses), fingers_m)
+        arm = self.data.qpos[self.arm_qpos].copy()
+        for clearance_m in (self._streams.config.transit_clearance_m, 0.0):
+            path = self._streams.path_home(state.base, arm, dict(state.poses), fingers_m, clearance_m)
+            if path is not None:
+                return path
+        return None
 
     def _lift_ee(self, height_m: float, result: ExecutionResult) -> None:
         """The ee site straight up by `height_m` from where it is, by differential IK on the arm joints
@@ -346,6 +356,21 @@ class Executor:
                                 f"{tilt:.2f} rad from its nearest face-down orientation): no plan can start from this state")
         p_world[2] = z_resting
         return ObjPose(spec.name, p_world, yaw, R_rest)
+
+    def rests_as_planned(self, planned: ObjPose) -> bool:
+        """Block `planned.obj` rests on the planned face, within ON_PLAN_TOL_M of the planned centre and
+        ON_PLAN_TOL_RAD of the planned yaw (modulo the turns that map its footprint onto itself: a
+        quarter turn standing up, a half turn on a side)."""
+        try:
+            pose = self.resting_pose(planned.obj)
+        except PlanningError:  # leaning, or off the table
+            return False
+        if not np.array_equal(pose.rest, planned.rest):
+            return False
+        footprint = resting_size(self.specs[planned.obj].size_m, pose.rest)[:2]
+        symmetric_turns = 4.0 if np.isclose(footprint[0], footprint[1]) else 2.0  # per full turn
+        turn = abs(wrap_angle(symmetric_turns * (pose.yaw - planned.yaw))) / symmetric_turns
+        return float(np.linalg.norm(pose.p_world[:2] - planned.p_world[:2])) <= ON_PLAN_TOL_M and turn <= ON_PLAN_TOL_RAD
 
     def block_frame(self, name: str) -> tuple[np.ndarray, np.ndarray]:
         """Block `name`'s centre [m] and rotation matrix in the world frame."""

@@ -360,10 +360,11 @@ class TiagoStreams:
         transit = self.path_home(base, solved[1], obstacles, fingers_m)
         return None if transit is None else (np.vstack([lift, transit[1:]]), len(lift) - 1)
 
-    def path_home(self, base: BaseConf, arm: np.ndarray, obstacles: dict[str, ObjPose], fingers_m: float) -> np.ndarray | None:
-        """Arm path from `arm` to home at `base`, clear of the `obstacles` blocks, or None."""
+    def path_home(self, base: BaseConf, arm: np.ndarray, obstacles: dict[str, ObjPose], fingers_m: float,
+                  clearance_m: float = 0.0) -> np.ndarray | None:
+        """Arm path from `arm` to home at `base`, `clearance_m` clear of the `obstacles` blocks, or None."""
         w = self.world
-        ok = w.arm_checker(base, fingers_m, obstacles)
+        ok = w.arm_checker(base, fingers_m, obstacles, clearance_m=clearance_m)
         return plan_joint_path(ok, arm, w.home_arm, w.arm_lower, w.arm_upper, self._time_limit(self.config.rrt_time_s), JOINT_STEP_RAD, self._seed())
 
     def _grasp_traj(self, obj: str, pose: ObjPose, grasp: Grasp, base: BaseConf, q_grasp: np.ndarray) -> ArmTraj | None:

@@ -9,8 +9,8 @@ from models import SceneConfig, build_scene
 from mjx_tamp.errors import PlanningError
 from planners import build_problem, solve
 from planners.geometry.frames import FACES_UP, R_from_quat, quat_of, rot_z
-from planners.tiago.executor import ExecutionResult, Executor, tipped_by
-from planners.tiago.replan import _off_plan, execute_with_replanning
+from planners.tiago.executor import ON_PLAN_TOL_M, ExecutionResult, Executor, tipped_by
+from planners.tiago.replan import execute_with_replanning
 from planners.tiago.skills import ScriptedPush
 from planners.tiago.values import WorldState
 
@@ -49,6 +49,19 @@ def test_the_retreat_after_a_short_push_does_not_finish_the_push(scene, plan):
     np.testing.assert_allclose(executor.block_frame("obj_0")[0], push.p_world_final, atol=5e-3)
     arm = executor.data.qpos[executor.arm_qpos]
     np.testing.assert_allclose(arm, plan.steps[-1].args["t2"].segments[1].path[-1], atol=0.05)  # home
+
+
+def test_the_retreat_goes_round_a_block_the_push_left_off_plan():
+    scene = build_scene(SceneConfig(n_objects=1, n_pushable=1, seed=1_000_049))  # problem 46 of the 1-block set
+    plan = solve(build_problem(scene), budget_s=20)
+    assert plan.solved, plan.reason
+    executor = Executor(scene)
+    result = executor.run(plan)
+    (push,) = result.pushes
+    assert push.success and push.error_m > ON_PLAN_TOL_M  # near the goal, but not where the plan's retreat expects it
+    # the plan's retreat, and a path home planned around the block without the transit clearance, tipped it over
+    np.testing.assert_array_equal(executor.resting_pose("obj_0").rest, np.eye(3))
+    assert result.task_success
 
 
 def test_the_observed_initial_state_is_the_scenes(scene):
@@ -102,7 +115,7 @@ def test_a_leaning_or_fallen_block_is_no_state_to_plan_from(scene):
         executor.observed_state()
 
 
-def test_a_push_that_tips_its_block_is_off_plan_and_says_so(scene, plan):
+def test_a_block_turned_onto_another_face_is_off_plan(scene, plan):
     push = plan.steps[-1]
     executor = Executor(scene)
     executor.reset()
@@ -110,11 +123,19 @@ def test_a_push_that_tips_its_block_is_off_plan_and_says_so(scene, plan):
     adr = executor.obj_adr["obj_0"]
     executor.data.qpos[adr:adr + 3] = planned.p_world
     executor.data.qpos[adr + 3:adr + 7] = quat_of(rot_z(planned.yaw + 0.5 * np.pi))  # standing, a quarter turn round
-    assert not _off_plan(executor, push)
+    assert executor.rests_as_planned(planned)
+    executor.data.qpos[adr + 3:adr + 7] = quat_of(rot_z(planned.yaw + 0.2))
+    assert not executor.rests_as_planned(planned)  # turned 0.2 rad
     executor.data.qpos[adr + 3:adr + 7] = (0.0, 1.0, 0.0, 0.0)  # upside down, where the plan put it
-    assert _off_plan(executor, push)
+    assert not executor.rests_as_planned(planned)
+
+
+def test_the_tilt_of_a_push_is_measured_from_the_axis_that_was_up():
     assert tipped_by(np.eye(3), rot_z(0.4)) == pytest.approx(0.0, abs=1e-9)
-    assert tipped_by(np.eye(3), R_from_quat(np.array([np.cos(np.pi / 4), np.sin(np.pi / 4), 0.0, 0.0]))) == pytest.approx(np.pi / 2)
+    on_side = R_from_quat(np.array([np.cos(np.pi / 4), np.sin(np.pi / 4), 0.0, 0.0]))
+    assert tipped_by(np.eye(3), on_side) == pytest.approx(np.pi / 2)
+    assert tipped_by(on_side, on_side @ rot_z(1.0)) == pytest.approx(1.0)  # turned 1 rad about its body z, a level axis
+    assert tipped_by(on_side, rot_z(1.0) @ on_side) == pytest.approx(0.0, abs=1e-9)  # turned about world up
 
 
 def test_a_state_without_every_block_is_a_clear_error(scene):
