@@ -5,10 +5,11 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 from dataclasses import dataclass, field
+from functools import cached_property
 
 import numpy as np
 
-from planners.geometry.frames import make_T, rot_z
+from planners.geometry.frames import make_T, quat_of, rot_z
 
 
 @dataclass(frozen=True, eq=False)
@@ -28,6 +29,11 @@ class ObjPose:
     @property
     def T_world_obj(self) -> np.ndarray:
         return make_T(self.p_world, self.R_world_obj)
+
+    @cached_property
+    def quat_world_obj(self) -> np.ndarray:
+        """(w, x, y, z); kept, since collision queries set poses into a qpos many times over."""
+        return quat_of(self.R_world_obj)
 
 
 @dataclass(frozen=True, eq=False)

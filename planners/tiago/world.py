@@ -18,7 +18,7 @@ import numpy as np
 from models.robot import ARM_JOINTS, BASE_GEOM, BASE_JOINTS, EE_SITE, FINGER_JOINTS, GRIPPER_GEOMS, TORSO_JOINT
 from models.scene import Scene
 from planners.geometry.collision import CollisionChecker, planning_model
-from planners.geometry.frames import make_T, quat_of
+from planners.geometry.frames import make_T
 from planners.geometry.ik import IkConfig, SiteIk
 from planners.tiago.values import BaseConf, ObjPose
 
@@ -124,7 +124,7 @@ class TiagoWorld:
         q[self.finger_adr] = fingers_m
         for name, pose in objects.items():
             adr = self.obj_adr[name]
-            q[adr:adr + 3], q[adr + 3:adr + 7] = pose.p_world, quat_of(pose.R_world_obj)
+            q[adr:adr + 3], q[adr + 3:adr + 7] = pose.p_world, pose.quat_world_obj
         return q
 
     def T_world_ee(self) -> np.ndarray:
