@@ -8,9 +8,9 @@ one. When it is off plan (not Executor.rests_as_planned: more than 1 cm away, tu
 0.15 rad, or tipped) and some block is still outside the region, the rest of the plan is dropped and
 the problem is solved again from the observed state: the base where it stands, every block where it
 rests and on the face it rests on (a tipped block lies on a side), the same goal (blocks already in
-the region satisfy it). At most `max_replans` times. When the state cannot be planned from (a block leaning on something or off
-the table) or no plan is found within the budget, the rest of the current plan runs open loop, as
-without replanning, and the result says why.
+the region satisfy it). At most `max_replans` times. When the state cannot be planned from (a block
+leaning on something, or off the table) or no plan is found within the budget, the rest of the
+current plan runs open loop, as without replanning, and the result says why.
 """
 
 from __future__ import annotations
