@@ -1,5 +1,6 @@
-"""Benchmark the TAMP solver: solve rate and solve time for 1-5 blocks (one of them must be pushed),
-and the scripted push's success over solved 1-block problems executed in MuJoCo.
+"""Benchmark the TAMP solver: solve rate, solve time and the share of it spent in Fast Downward for
+1-5 blocks (one of them must be pushed), and the scripted push's success over solved 1-block
+problems executed in MuJoCo.
 
 Each problem is `SceneConfig(n_objects=n, n_pushable=1, seed=s)` for s = 0, 1, ... (seeds whose scene
 the builder rejects, e.g. 5 goal placements that do not fit the region, are skipped); the solver runs
@@ -62,6 +63,8 @@ def summarize(records: list[dict], budget_s: float) -> dict:
         "max_overrun_s": max(r["solve_time_s"] - budget_s for r in records),
         "median_skills": statistics.median(len(r["skills"]) for r in solved) if solved else None,
         "min_skills": min(len(r["skills"]) for r in solved) if solved else None,
+        # the share of solve time spent in Fast Downward (translator and search, wall clock)
+        "task_plan_time_share": sum(r["task_plan_time_s"] for r in records) / sum(r["solve_time_s"] for r in records),
     }
     executed = [r for r in solved if "pushes" in r]
     if executed:
@@ -92,10 +95,11 @@ def main() -> None:
     with ProcessPoolExecutor(max_workers=args.workers) as pool:
         for n in args.objects:
             count = args.problems if n == 1 else args.problems_multi
-            futures = [pool.submit(run_problem, n, seed, args.budget, n == 1) for seed in range(count)]
+            execute = n == 1 and args.execute > 0
+            futures = [pool.submit(run_problem, n, seed, args.budget, execute) for seed in range(count)]
             records = [r for f in tqdm(futures, desc=f"{n} block(s)", unit="problem") if (r := f.result()) is not None]
             entry = {"summary": summarize(records, args.budget), "records": records}
-            if n == 1:  # the push statistics want `execute` solved problems: extra seeds if needed
+            if execute:  # the push statistics want `execute` solved problems: extra seeds if needed
                 executed, seed = [r for r in records if "pushes" in r], count
                 while len(executed) < args.execute and seed < count + 10 * args.execute:
                     batch = [pool.submit(run_problem, n, s, args.budget, True) for s in range(seed, seed + args.workers)]
