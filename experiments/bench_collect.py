@@ -1,9 +1,9 @@
 """Benchmark demonstration collection (`mjx-tamp collect`) for K workers and both push backends.
 
 Each run is a fresh `python -m mjx_tamp.cli collect` subprocess in an empty folder; its CPU time is
-the subprocess's rusage after it exits, which includes every worker, translator and search process it
-started. Per run: demos/s (wall clock), CPU seconds per problem and per demo, TAMP solve rate,
-scripted push success, transitions of the first 100 / 1k / 10k demos (each the dataset that
+the subprocess's rusage after it exits, which includes every worker and search process it started.
+Per run: demos/s (wall clock), CPU seconds per problem and per demo, TAMP solve rate, scripted push
+success, transitions of the first 100 / 1k / 10k demos (each the dataset that
 `--demos n` gives, by construction), and memory: each worker's peak resident set and its growth from
 its 3rd problem to its last (parts carry the worker's memory after every problem), and the
 collector's own peak. `--stage-problems N` also splits one worker's CPU time per problem into its
@@ -155,7 +155,7 @@ def run_stages(repo: Path, problems: int, seed: int) -> dict:
         raise RuntimeError("the stage worker failed")
     record = json.loads(stdout.strip().splitlines()[-1])
     n = record["problems"]
-    fd_cpu = usage.ru_utime + usage.ru_stime - record["self_cpu_s"]  # the translator and search processes
+    fd_cpu = usage.ru_utime + usage.ru_stime - record["self_cpu_s"]  # the search processes
     per_problem = {k: v / n for k, v in record["stage_cpu_s"].items()}
     per_problem["solve_fast_downward_processes"] = fd_cpu / n
     per_problem["other"] = record["other_cpu_s"] / n

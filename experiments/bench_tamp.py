@@ -63,7 +63,7 @@ def summarize(records: list[dict], budget_s: float) -> dict:
         "max_overrun_s": max(r["solve_time_s"] - budget_s for r in records),
         "median_skills": statistics.median(len(r["skills"]) for r in solved) if solved else None,
         "min_skills": min(len(r["skills"]) for r in solved) if solved else None,
-        # the share of solve time spent in Fast Downward (translator and search, wall clock)
+        # the share of solve time spent in task planning (writing the SAS task and the search, wall clock)
         "task_plan_time_share": sum(r["task_plan_time_s"] for r in records) / sum(r["solve_time_s"] for r in records),
     }
     executed = [r for r in solved if "pushes" in r]

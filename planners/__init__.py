@@ -1,5 +1,6 @@
 """TAMP for the TIAGo block tasks: PDDL skills grounded by streams (mink IK, OMPL RRT-Connect,
-samplers, MuJoCo collision tests), Fast Downward task planning and an adaptive stream solver.
+samplers, MuJoCo collision tests), tasks grounded in-process and planned by Fast Downward's search,
+and an adaptive stream solver.
 
 `build_problem(scene) -> Problem` and `solve(problem, budget_s) -> Plan` are the entry points.
 """

@@ -1,25 +1,21 @@
-"""Fast Downward as subprocesses (the build shipped by the up-fast-downward package).
+"""Fast Downward's search as a subprocess (the build shipped by the up-fast-downward package).
 
-`find_plan(domain_pddl, problem_pddl, timeout_s)` translates the task in a long-lived translator
-process (planners/fd_translate_worker.py, restarted when needed) and runs the `downward` search
-binary, both under one wall-clock limit: a process that would outlast it is killed, so a call never
-outlasts its timeout by more than process start-up.
+`find_plan(task, timeout_s)` writes the ground task as SAS (planners.sas; the solver grounds it
+itself, so Fast Downward's Python translator, which took about two thirds of a 3-block solve, never
+runs) and runs the `downward` search binary under a wall-clock limit: a search that would outlast it
+is killed, so a call never outlasts its timeout by more than process start-up.
 
 The search is deterministic, so each process keeps the last `PLAN_CACHE_SIZE` solved or unsolvable
-answers by the hash of (search, domain, problem) text: the focused solver often poses the very same
-optimistic task again, within a problem and across problems of one scene family (with the solver's
-canonical object names, 78 % of the calls of 60 one-block problems repeat an earlier text). Timeouts
-and errors are not kept.
+answers by the hash of (search, SAS) text: the focused solver often poses the very same optimistic
+task again, within a problem and across problems of one scene family (the solver's canonical object
+names make equal tasks equal text). Timeouts and errors are not kept.
 """
 
 from __future__ import annotations
 
-import atexit
 import hashlib
 import importlib.util
-import select
 import subprocess
-import sys
 import tempfile
 import time
 from collections import OrderedDict
@@ -28,6 +24,8 @@ from functools import cache
 from pathlib import Path
 
 from mjx_tamp.errors import PlanningError
+from planners import sas
+from planners.grounding import GroundTask
 
 # Lazy weighted A* (w = 3) on the FF heuristic with its preferred operators (FF supports derived
 # predicates). Eager weighted A* without preferred operators took minutes on some optimistic tasks.
@@ -52,7 +50,7 @@ class TaskPlanResult:
 
 @cache
 def downward_bin_dir() -> Path:
-    """The `bin` folder of the shipped build: the `downward` search binary and the translator."""
+    """The `bin` folder of the shipped build, which holds the `downward` search binary."""
     spec = importlib.util.find_spec("up_fast_downward")
     if spec is None or not spec.submodule_search_locations:
         raise PlanningError("Fast Downward not found: pip install up-fast-downward")
@@ -62,52 +60,23 @@ def downward_bin_dir() -> Path:
     return bin_dir
 
 
-class _Translator:
-    """The translator worker process and its one-line protocol."""
-
-    def __init__(self):
-        self.proc: subprocess.Popen | None = None
-
-    def translate(self, domain: Path, problem: Path, sas: Path, deadline: float) -> tuple[str, str] | None:
-        if self.proc is None or self.proc.poll() is not None:
-            worker = Path(__file__).with_name("fd_translate_worker.py")
-            self.proc = subprocess.Popen(
-                [sys.executable, "-I", "-S", str(worker), str(downward_bin_dir())],
-                stdin=subprocess.PIPE, stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True, bufsize=1,
-            )
-        self.proc.stdin.write(f"{domain}\t{problem}\t{sas}\n")
-        self.proc.stdin.flush()
-        remaining = deadline - time.perf_counter()
-        ready, _, _ = select.select([self.proc.stdout], [], [], max(remaining, 0.0))
-        if not ready:
-            self.close()
-            return "timeout", f"translator killed after {max(remaining, 0.0):.2f} s"
-        answer = self.proc.stdout.readline().strip()
-        if answer == "ok":
-            return None
-        self.close()
-        return "error", answer or "translator exited"
-
-    def close(self) -> None:
-        if self.proc is not None:
-            self.proc.kill()
-            self.proc.wait()
-            self.proc = None
-
-
-_TRANSLATOR = _Translator()
-atexit.register(_TRANSLATOR.close)
 _PLAN_CACHE: OrderedDict[bytes, TaskPlanResult] = OrderedDict()  # least recently used first
 
 
-def find_plan(domain_pddl: str, problem_pddl: str, timeout_s: float, search: tuple[str, ...] = DEFAULT_SEARCH) -> TaskPlanResult:
-    """Plan with Fast Downward within `timeout_s` [s] of wall-clock time (a repeated task: from the cache)."""
+def find_plan(task: GroundTask, timeout_s: float, rename: dict[str, str] | None = None,
+              search: tuple[str, ...] = DEFAULT_SEARCH) -> TaskPlanResult:
+    """Plan with Fast Downward's search within `timeout_s` [s] of wall-clock time (a repeated task: from
+    the cache; a goal that is not relaxed-reachable: unsolvable without a search). `rename`: object
+    names to write the task with (planners.sas)."""
     start = time.perf_counter()
-    key = hashlib.sha1("\0".join((*search, domain_pddl, problem_pddl)).encode()).digest()
+    if not task.reachable:
+        return TaskPlanResult("unsolvable", time_s=time.perf_counter() - start, message="goal not reachable")
+    text = sas.render(task, rename)
+    key = hashlib.sha1("\0".join((*search, text)).encode()).digest()
     if key in _PLAN_CACHE:
         _PLAN_CACHE.move_to_end(key)
         return replace(_PLAN_CACHE[key], time_s=time.perf_counter() - start, cached=True)
-    result = _search(domain_pddl, problem_pddl, timeout_s, search, start)
+    result = _search(text, timeout_s, search, start)
     if result.status in ("solved", "unsolvable"):
         _PLAN_CACHE[key] = result
         if len(_PLAN_CACHE) > PLAN_CACHE_SIZE:
@@ -115,18 +84,13 @@ def find_plan(domain_pddl: str, problem_pddl: str, timeout_s: float, search: tup
     return result
 
 
-def _search(domain_pddl: str, problem_pddl: str, timeout_s: float, search: tuple[str, ...], start: float) -> TaskPlanResult:
-    bin_dir = downward_bin_dir()
+def _search(sas_text: str, timeout_s: float, search: tuple[str, ...], start: float) -> TaskPlanResult:
     with tempfile.TemporaryDirectory(prefix="mjx_tamp_fd_") as tmp:
         tmp_dir = Path(tmp)
-        (tmp_dir / "domain.pddl").write_text(domain_pddl)
-        (tmp_dir / "problem.pddl").write_text(problem_pddl)
-        status = _TRANSLATOR.translate(tmp_dir / "domain.pddl", tmp_dir / "problem.pddl", tmp_dir / "task.sas", start + timeout_s)
-        if status is not None:
-            return _finish(status, start, "translator")
-        with open(tmp_dir / "task.sas") as sas:
-            search_cmd = [str(bin_dir / "downward"), *search, "--internal-plan-file", "plan.txt"]
-            status = _run(search_cmd, tmp_dir, start + timeout_s, stdin=sas)
+        (tmp_dir / "task.sas").write_text(sas_text)
+        with open(tmp_dir / "task.sas") as stdin:
+            command = [str(downward_bin_dir() / "downward"), *search, "--internal-plan-file", "plan.txt"]
+            status = _run(command, tmp_dir, start + timeout_s, stdin=stdin)
         if status is not None:
             return _finish(status, start, "search")
         steps, cost = _read_plan(tmp_dir / "plan.txt")

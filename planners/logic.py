@@ -111,7 +111,10 @@ def _join(joins, checks, facts: Facts, state, binding):
             if any(is_variable(a) for a in ground.atom.args):
                 raise ValueError(f"unsafe literal {literal}: its variables are not bound by a positive literal")
             if isinstance(state, Facts):
-                if (ground.atom in facts) != ground.positive:
+                if ground.atom.pred == EQUALITY:
+                    if (ground.atom.args[0] == ground.atom.args[1]) != ground.positive:
+                        return
+                elif (ground.atom in facts) != ground.positive:
                     return
             elif not state.holds(ground):
                 return

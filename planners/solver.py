@@ -2,13 +2,14 @@
 
 Loop until the budget is spent:
 1. evaluate every collision test whose inputs are all concrete (tests are cheap: eager); the task
-   planner sees only the failures of those the domain uses negated (see planners.writer);
+   planner sees only the failures of those the domain uses negated (see planners.grounding);
 2. instantiate streams optimistically: each stream instance on concrete inputs offers one optimistic
    output while it may be needed, and instances on optimistic inputs chain up to `max_depth`; tests
    on optimistic inputs are assumed to pass. An instance offers nothing while its last
    `dormant_after` calls failed, nor while none of its values has yet been found wanting (a
    consumer failed on it), until the task planner finds no plan without it;
-3. let Fast Downward plan over concrete and optimistic facts; a ground action costs its own cost plus
+3. ground the task over concrete and optimistic facts (planners.grounding) and let Fast Downward's
+   search plan on it; a ground action costs its own cost plus
    the costs of the optimistic instances its arguments depend on, and an instance's cost doubles with
    each failure, so plans prefer concrete values and streams that have not failed;
 4. call the streams the plan depends on, in order, binding each optimistic output to the concrete
@@ -29,9 +30,9 @@ from dataclasses import dataclass, field, replace
 from typing import Any
 
 from mjx_tamp.errors import PlanningError
-from planners import writer
 from planners.deadline import until
 from planners.downward import find_plan
+from planners.grounding import Grounder
 from planners.logic import Facts, match, simulate
 from planners.pddl import Atom, Domain, Literal, StreamDecl
 from planners.plan import Plan, SolveStats, Step
@@ -103,12 +104,14 @@ class _Search:
     producers: dict[str, _Instance] = field(default_factory=dict)  # concrete object -> the instance that made it
     tests_done: set[tuple] = field(default_factory=set)
     names: itertools.count = field(default_factory=itertools.count)
+    # optimistic outputs keep their names from one task to the next (the grounder reuses its work on them)
+    optimistic_names: dict[tuple, tuple[str, ...]] = field(default_factory=dict)
     last_failure: str = "no stream was called"
 
     def __post_init__(self):
         self.inverted = _negated_only_tests(self.problem)
-        self.failed_tests: list[Atom] = []  # `failed-` facts of inverted tests
-        self.domain_pddl = writer.render_domain(self.problem.domain, self.inverted)
+        self.failed_tests: list[Atom] = []  # inverted tests that failed
+        self.grounder = Grounder(self.problem.domain, self.inverted)
         self.values.update(self.problem.values)
         for atom in self.problem.init:
             self.facts.add(atom)
@@ -160,7 +163,7 @@ class _Search:
                     if passed:
                         self.facts.add(ground)
                     elif ground.pred in self.inverted:
-                        self.failed_tests.append(Atom(writer.failed_pred(ground.pred), ground.args))
+                        self.failed_tests.append(ground)
 
     # -- optimistic planning -----------------------------------------------------------------
     def instantiate(self) -> _OptimisticTask:
@@ -171,10 +174,12 @@ class _Search:
         # its last match (else every binding is in `seen`): `added` counts facts added, `last_added`
         # is that count at the latest addition per predicate, `matched_at` the count at each match.
         added, last_added, matched_at = 0, {}, {}
+        # tests of inverted predicates are assumed to pass on optimistic values: nothing to list
+        streams = [d for d in self.problem.streams if not (d.is_test and {a.pred for a in d.certified} <= self.inverted)]
         changed = True
         while changed and time.perf_counter() < self.deadline:
             changed = False
-            for k, decl in enumerate(self.problem.streams):
+            for k, decl in enumerate(streams):
                 if k in matched_at and all(last_added.get(a.pred, 0) <= matched_at[k] for a in decl.domain):
                     continue
                 matched_at[k] = added
@@ -194,7 +199,8 @@ class _Search:
                     if instance is not None and not instance.offers_more(self.dormant_after):
                         continue
                     index = len(task.instances)
-                    outputs = tuple(f"{OPTIMISTIC_PREFIX}{v[1:]}_{next(self.names)}" for v in decl.outputs)
+                    outputs = self.optimistic_names.setdefault(
+                        (decl.name, inputs), tuple(f"{OPTIMISTIC_PREFIX}{v[1:]}_{next(self.names)}" for v in decl.outputs))
                     ancestors = frozenset({index}).union(*(task.instances[task.producer[a]].ancestors for a in inputs if a in task.producer))
                     task.instances.append(_Optimistic(decl, inputs, outputs, instance.cost if instance else 1, ancestors))
                     binding.update(zip(decl.outputs, outputs))
@@ -209,19 +215,19 @@ class _Search:
         return task
 
     def task_plan(self, task: _OptimisticTask):
-        domain = self.problem.domain
-        costs = []
-        for action in domain.actions:
-            for binding in match(self.action_keys[action.name], task.facts):
-                args = tuple(binding[p] for p in action.params)
-                depends = frozenset().union(*(task.instances[task.producer[a]].ancestors for a in args if a in task.producer))
-                costs.append((Atom(writer.cost_function(action), args), action.cost + sum(task.instances[i].cost for i in depends)))
-        init = [a for a in task.facts.atoms() if a.pred not in self.inverted] + task.assumed + self.failed_tests
-        objects = set(self.values) | set(task.producer)
-        alias = _canonical_names(init, costs, objects, keep=self.problem.values)
-        problem_pddl = writer.render_problem(domain, [alias.get(o, o) for o in objects], [a.substitute(alias) for a in init],
-                                             [(a.substitute(alias), c) for a, c in costs], self.problem.goal)
-        result = find_plan(self.domain_pddl, problem_pddl, timeout_s=self.deadline - time.perf_counter())
+        facts = task.facts  # the task's own copy
+        for atom in task.assumed:
+            facts.add(atom)
+
+        def cost(action, args):
+            depends = frozenset().union(*(task.instances[task.producer[a]].ancestors for a in args if a in task.producer))
+            return action.cost + sum(task.instances[i].cost for i in depends)
+
+        ground_task = self.grounder.ground(facts, self.failed_tests, lambda action: match(self.action_keys[action.name], facts),
+                                           cost, self.problem.goal)
+        named = [a for a in facts.atoms() if a.pred not in self.inverted] + self.failed_tests
+        alias = _canonical_names([*named, *(Atom(a.name, a.args) for a in ground_task.actions)], keep=self.problem.values)
+        result = find_plan(ground_task, timeout_s=self.deadline - time.perf_counter(), rename=alias)
         self.stats.task_plans += 1
         self.stats.task_plans_cached += result.cached
         self.stats.task_plan_time_s += result.time_s
@@ -276,15 +282,16 @@ class _Search:
         return bool(dormant)
 
 
-def _canonical_names(init: list[Atom], costs: list[tuple[Atom, int]], objects: set[str], keep) -> dict[str, str]:
-    """Stream-made object -> `v-<i>`, numbered in order of first appearance in the facts and costs.
+def _canonical_names(atoms: list[Atom], keep) -> dict[str, str]:
+    """Stream-made object -> `v-<i>`, numbered in order of first appearance in `atoms` (the facts, then
+    the ground actions).
 
     Solver counters give the same optimistic task other names from one problem to the next; named
     by position it is the same text, so planners.downward answers it from its cache (78 % of the
     calls of 60 one-block problems, against 46 % under the counters' names)."""
     alias: dict[str, str] = {}
     taken = set(keep)
-    for name in [arg for atom in (*init, *(a for a, _ in costs)) for arg in atom.args] + sorted(objects):
+    for name in (arg for atom in atoms for arg in atom.args):
         if name in alias or name in keep:
             continue
         index = len(alias)

@@ -1,46 +1,137 @@
+"""Fast Downward's search on tasks the solver grounds itself: plans, unsolvable tasks, time limits,
+errors and the cache; and, against a brute-force search over planners.logic's semantics, optimal
+costs on random tasks with derived predicates, negated conditions and inverted tests."""
+
+import heapq
+import itertools
 import time
 
+import numpy as np
+import pytest
+
+from planners import sas
 from planners.downward import find_plan
+from planners.grounding import Grounder
+from planners.logic import Facts, State, match
+from planners.pddl import Atom, Literal, parse_domain
 
-DOMAIN = """(define (domain line)
- (:requirements :strips :action-costs :derived-predicates :negative-preconditions)
- (:predicates (at ?x) (link ?x ?y) (blocked ?x) (danger ?x))
- (:functions (total-cost))
- (:derived (danger ?x) (blocked ?x))
- (:action go :parameters (?x ?y) :precondition (and (at ?x) (link ?x ?y) (not (danger ?y)))
-   :effect (and (at ?y) (not (at ?x)) (increase (total-cost) 1))))
-"""
+# A line of places: go needs a link and no danger at the target; an armed mine makes the places near it
+# dangerous unless it is out of reach there, a test the domain uses only negated (`reach` inverted:
+# listed by its failures); disarming costs 3.
+DOMAIN = parse_domain("""(define (domain mines)
+ (:requirements :strips :negative-preconditions :derived-predicates :equality :action-costs)
+ (:predicates (at ?x) (link ?x ?y) (armed ?m) (near ?m ?x) (reach ?m ?x) (visited ?x) (danger ?x))
+ (:derived (danger ?y) (exists (?m) (and (armed ?m) (near ?m ?y) (not (reach ?m ?y)))))
+ (:action go :parameters (?x ?y)
+   :precondition (and (at ?x) (link ?x ?y) (not (danger ?y)) (not (= ?x ?y)))
+   :effect (and (at ?y) (visited ?y) (not (at ?x)) (increase (total-cost) 1)))
+ (:action disarm :parameters (?m ?x)
+   :precondition (and (at ?x) (near ?m ?x) (armed ?m))
+   :effect (and (not (armed ?m)) (increase (total-cost) 3))))""")
+INVERTED = frozenset({"reach"})
+SEARCH_OPTIMAL = ("--search", "astar(blind())")
 
 
-def problem(blocked: str = "") -> str:
-    return f"""(define (problem p) (:domain line) (:objects a b c)
- (:init (at a) (link a b) (link b c) {blocked} (= (total-cost) 0))
- (:goal (at c)) (:metric minimize (total-cost)))"""
+def atom(text: str) -> Atom:
+    pred, *args = text.split()
+    return Atom(pred, tuple(args))
+
+
+def task(facts: list[str], failed: list[str] = (), goal: str = "at c"):
+    facts = Facts(atom(f) for f in facts)
+    static = {"go": [Literal(atom("link ?x ?y"))], "disarm": [Literal(atom("near ?m ?x"))]}
+    return Grounder(DOMAIN, INVERTED).ground(facts, [atom(f) for f in failed], lambda a: match(static[a.name], facts),
+                                             lambda action, args: action.cost, [Literal(atom(goal))])
+
+
+LINE = ["at a", "link a b", "link b c"]
 
 
 def test_solves_with_derived_predicates():
-    result = find_plan(DOMAIN, problem(), timeout_s=10)
+    result = find_plan(task(LINE), timeout_s=10)
     assert result.solved and result.steps == (("go", ("a", "b")), ("go", ("b", "c"))) and result.cost == 2
 
 
-def test_reports_unsolvable():
-    assert find_plan(DOMAIN, problem("(blocked b)"), timeout_s=10).status == "unsolvable"
+def test_inverted_tests_count_only_where_they_failed():
+    mined = LINE + ["armed m", "near m b"]
+    assert find_plan(task(mined), timeout_s=10).solved  # no failed test: out of reach of b
+    result = find_plan(task(mined + ["near m a"], failed=["reach m b"]), timeout_s=10)
+    assert result.solved and result.steps[0] == ("disarm", ("m", "a")) and result.cost == 5
+
+
+def test_unsolvable_and_unreachable_tasks():
+    blocked = find_plan(task(LINE + ["armed m", "near m b"], failed=["reach m b"]), timeout_s=10)
+    assert blocked.status == "unsolvable"  # only the search can tell: relaxed, danger is no obstacle
+    no_link = task(["at a", "link a b"])
+    assert not no_link.reachable
+    assert find_plan(no_link, timeout_s=10).status == "unsolvable"
+
+
+def test_reachability_prunes_actions_and_conditions():
+    ground_task = task(LINE + ["link c d", "link e f"])
+    assert {a.args for a in ground_task.actions} == {("a", "b"), ("b", "c"), ("c", "d")}  # not (e f)
+    assert atom("at e") not in ground_task.fluents and not ground_task.derived  # no danger can be derived
+    # go a b: no prevail condition (the negated danger is dropped), (at a) true -> false, two atoms made true
+    assert "begin_operator\ngo a b\n0\n3\n0 0 0 1\n" in sas.render(ground_task)
 
 
 def test_time_limit_is_kept_and_errors_are_reported():
-    fresh = problem("(link c a)")  # a text no other test plans, so no cached answer
+    fresh = task(LINE + ["link c a"])  # a task no other test plans, so no cached answer
     start = time.perf_counter()
-    assert find_plan(DOMAIN, fresh, timeout_s=0.001).status == "timeout"
+    assert find_plan(fresh, timeout_s=0.001).status == "timeout"
     assert time.perf_counter() - start < 1.0
-    assert find_plan(DOMAIN, "(define (problem", timeout_s=10).status == "error"
-    result = find_plan(DOMAIN, fresh, timeout_s=10)  # the translator worker restarts; timeouts are not cached
+    error = find_plan(fresh, timeout_s=10, search=("--search", "no_such_search()"))
+    assert error.status == "error" and "exit code" in error.message
+    result = find_plan(fresh, timeout_s=10)  # timeouts and errors are not cached
     assert result.solved and not result.cached
 
 
 def test_repeated_task_answered_from_cache():
-    first = find_plan(DOMAIN, problem("(link a c)"), timeout_s=10)
-    again = find_plan(DOMAIN, problem("(link a c)"), timeout_s=0.001)
+    first = find_plan(task(LINE + ["link a c"]), timeout_s=10)
+    again = find_plan(task(LINE + ["link a c"]), timeout_s=0.001)
     assert first.solved and not first.cached and first.steps == (("go", ("a", "c")),)
     assert again.cached and again.steps == first.steps and again.cost == first.cost
-    assert find_plan(DOMAIN, problem("(blocked b) (link c a)"), timeout_s=10).status == "unsolvable"
-    assert find_plan(DOMAIN, problem("(blocked b) (link c a)"), timeout_s=0.001).cached
+    renamed = find_plan(task(LINE + ["link a c"]), timeout_s=10, rename={"c": "z"})
+    assert not renamed.cached and renamed.steps == (("go", ("a", "z")),)
+
+
+def optimal_cost(facts: list[str], failed: list[str], goal: str) -> int | None:
+    """Uniform-cost search over planners.logic's semantics, every action on every object tuple."""
+    init = Facts(atom(f) for f in facts)
+    objects = sorted({a for f in facts for a in atom(f).args})
+    fluent = {"at", "armed", "visited"}
+    static = [a for a in init.atoms() if a.pred not in fluent]
+    passed = [atom(f"reach {m} {x}") for m in objects for x in objects if f"reach {m} {x}" not in failed]
+    start = frozenset(a for a in init.atoms() if a.pred in fluent)
+    frontier, seen, tie = [(0, 0, start)], set(), itertools.count(1)
+    while frontier:
+        cost, _, state = heapq.heappop(frontier)
+        if state in seen:
+            continue
+        seen.add(state)
+        holds = State(DOMAIN, Facts([*static, *passed, *state])).holds
+        if holds(Literal(atom(goal))):
+            return cost
+        for action in DOMAIN.actions:
+            for args in itertools.product(objects, repeat=len(action.params)):
+                binding = dict(zip(action.params, args))
+                if all(holds(Literal(l.atom.substitute(binding), l.positive)) for l in action.precondition):
+                    after = (state - {a.substitute(binding) for a in action.delete}) | {a.substitute(binding) for a in action.add}
+                    heapq.heappush(frontier, (cost + action.cost, next(tie), frozenset(after)))
+    return None
+
+
+@pytest.mark.parametrize("seed", range(12))
+def test_optimal_costs_match_a_brute_force_search(seed):
+    """Random tasks; these seeds give plans of 2-6 cost with and without disarming, and unsolvable ones."""
+    rng = np.random.default_rng(seed)
+    places = ["a", "b", "c", "d", "e", "f"]
+    facts = ["at a"] + [f"link {x} {y}" for x in places for y in places
+                        if x != y and {x, y} != {"a", "f"} and rng.random() < 0.3]
+    mines = ["m", "n"]
+    facts += [f"armed {m}" for m in mines] + [f"near {m} {x}" for m in mines for x in places if rng.random() < 0.35]
+    failed = [f"reach {m} {x}" for m in mines for x in places if rng.random() < 0.5]
+    expected = optimal_cost(facts, failed, "visited f")
+    result = find_plan(task(facts, failed, "visited f"), timeout_s=20, search=SEARCH_OPTIMAL)
+    assert result.status == ("unsolvable" if expected is None else "solved")
+    assert result.cost == expected

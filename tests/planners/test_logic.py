@@ -16,6 +16,14 @@ def test_match_joins_and_checks_negations():
     assert list(match(body, facts)) == [{"?o2": "b", "?p2": "p2"}]
 
 
+def test_match_on_facts_decides_equality():
+    facts = Facts([atom("pose a p1"), atom("pose b p2")])
+    body = [Literal(atom("pose ?o ?p")), Literal(atom("pose ?o2 ?p2")), Literal(atom("= ?o ?o2"), positive=False)]
+    assert [(b["?o"], b["?o2"]) for b in match(body, facts)] == [("a", "b"), ("b", "a")]
+    same = [Literal(atom("pose ?o ?p")), Literal(atom("pose ?o2 ?p2")), Literal(atom("= ?o ?o2"))]
+    assert [(b["?o"], b["?o2"]) for b in match(same, facts)] == [("a", "a"), ("b", "b")]
+
+
 def test_derived_unsafe_pose_follows_collision_facts():
     domain = load_domain()
     facts = Facts([atom("pose a p1"), atom("pose b p2"), atom("atpose b p2")])
