@@ -97,7 +97,8 @@ class Grounder:
                cost: Callable[[Action, tuple[str, ...]], int], goal: Iterable[Literal]) -> GroundTask:
         """The task from `facts` (static facts and the initial fluent atoms), the `failed` inverted tests,
         each action's `bindings` of its static positive preconditions, and each ground action's `cost`."""
-        failed = set(failed)
+        failed_in_order = list(failed)  # the order steers the search; sets iterate by string hashes
+        failed = set(failed_in_order)
         actions, costs = [], []
         for action in self.domain.actions:
             for binding in bindings(action):
@@ -107,7 +108,7 @@ class Grounder:
                     actions.append(schema.action)
                     costs.append(cost(action, args))
         init = [a for a in facts.atoms() if a.pred in self.fluent]
-        axioms = self._axioms(facts, failed, [*init, *(a for action in actions for a in action.add)])
+        axioms = self._axioms(facts, failed_in_order, [*init, *(a for action in actions for a in action.add)])
         goal = list(goal)
         static_goal = all(self._holds(l.atom, l.positive, facts, failed) for l in goal if l.atom.pred not in self.dynamic)
         task = _prune(init, actions, costs, axioms, [(l.atom, l.positive) for l in goal if l.atom.pred in self.dynamic])
@@ -140,7 +141,7 @@ class Grounder:
             self._schemas[key] = _Schema(ground, tuple(tests))
         return self._schemas[key]
 
-    def _axioms(self, facts: Facts, failed: set[Atom], fluents: list[Atom]) -> list[GroundAxiom]:
+    def _axioms(self, facts: Facts, failed: list[Atom], fluents: list[Atom]) -> list[GroundAxiom]:
         """Every rule on the facts and on `fluents` (the atoms that may ever hold)."""
         universe = Facts(a for a in facts.atoms() if a.pred in self._axiom_preds and a.pred not in self.fluent)
         for atom in failed:

@@ -13,6 +13,8 @@ TRUE, FALSE = 0, 1
 
 
 def render(task: GroundTask, rename: dict[str, str] | None = None) -> str:
+    if not task.reachable:
+        raise ValueError("the task's goal is not reachable: there is no search task to write")
     rename = rename or {}
 
     def name(pred: str, args: tuple[str, ...]) -> str:

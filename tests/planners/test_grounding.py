@@ -1,6 +1,10 @@
 """Grounding the TIAGo domain: derived collisions from failed tests only, never from the block itself;
 unsupported axiom bodies are refused with a clear error."""
 
+import os
+import subprocess
+import sys
+
 import pytest
 
 from mjx_tamp.errors import PlanningError
@@ -43,3 +47,18 @@ def test_check_groundable_refuses_nested_derived_predicates():
     with pytest.raises(PlanningError, match="derived predicate r uses derived predicate q"):
         check_groundable(nested)
     check_groundable(DOMAIN)
+
+
+def test_sas_text_does_not_depend_on_the_hash_seed():
+    """The order of variables and rules steers the search; string hashes change with every interpreter."""
+    code = ("from tests.planners.test_grounding import ground_tiago; from planners import sas; import hashlib; "
+            "poses = [f'pose {o} p{i}' for o in 'abc' for i in range(4)]; "
+            "failed = [f'cfreeposepose {o} p{i} {o2} p{j}' for o in 'abc' for o2 in 'abc' if o != o2 "
+            "for i in range(4) for j in range(4) if (i + j) % 3 == 0]; "
+            "failed += [f'cfreetrajpose t{k} {o} p{i}' for k in range(8) for o, i in (('b', 1), ('c', 2)) if k % 3]; "
+            "trajs = [f'atraj t{k}' for k in range(20)]; "
+            "task = ground_tiago(poses + trajs + ['atpose a p0', 'atpose b p1', 'atpose c p2', 'supported a p0 goal'], failed); "
+            "print(len(task.axioms), hashlib.sha1(sas.render(task).encode()).hexdigest())")
+    outputs = {subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True,
+                              env=os.environ | {"PYTHONHASHSEED": str(seed)}).stdout for seed in (1, 2, 3)}
+    assert len(outputs) == 1 and int(outputs.pop().split()[0]) > 5
