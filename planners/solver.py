@@ -112,6 +112,9 @@ class _Search:
         self.inverted = _negated_only_tests(self.problem)
         self.failed_tests: list[Atom] = []  # inverted tests that failed
         self.grounder = Grounder(self.problem.domain, self.inverted)
+        # tests of inverted predicates are assumed to pass on optimistic values: nothing to list
+        self.optimistic_streams = [d for d in self.problem.streams
+                                   if not (d.is_test and {a.pred for a in d.certified} <= self.inverted)]
         self.values.update(self.problem.values)
         for atom in self.problem.init:
             self.facts.add(atom)
@@ -174,12 +177,10 @@ class _Search:
         # its last match (else every binding is in `seen`): `added` counts facts added, `last_added`
         # is that count at the latest addition per predicate, `matched_at` the count at each match.
         added, last_added, matched_at = 0, {}, {}
-        # tests of inverted predicates are assumed to pass on optimistic values: nothing to list
-        streams = [d for d in self.problem.streams if not (d.is_test and {a.pred for a in d.certified} <= self.inverted)]
         changed = True
         while changed and time.perf_counter() < self.deadline:
             changed = False
-            for k, decl in enumerate(streams):
+            for k, decl in enumerate(self.optimistic_streams):
                 if k in matched_at and all(last_added.get(a.pred, 0) <= matched_at[k] for a in decl.domain):
                     continue
                 matched_at[k] = added
@@ -225,8 +226,9 @@ class _Search:
 
         ground_task = self.grounder.ground(facts, self.failed_tests, lambda action: match(self.action_keys[action.name], facts),
                                            cost, self.problem.goal)
-        named = [a for a in facts.atoms() if a.pred not in self.inverted] + self.failed_tests
-        alias = _canonical_names([*named, *(Atom(a.name, a.args) for a in ground_task.actions)], keep=self.problem.values)
+        # every ground action's arguments are in the facts (its static preconditions bind them)
+        alias = _canonical_names([*(a for a in facts.atoms() if a.pred not in self.inverted), *self.failed_tests],
+                                 keep=self.problem.values)
         result = find_plan(ground_task, timeout_s=self.deadline - time.perf_counter(), rename=alias)
         self.stats.task_plans += 1
         self.stats.task_plans_cached += result.cached
@@ -283,8 +285,7 @@ class _Search:
 
 
 def _canonical_names(atoms: list[Atom], keep) -> dict[str, str]:
-    """Stream-made object -> `v-<i>`, numbered in order of first appearance in `atoms` (the facts, then
-    the ground actions).
+    """Stream-made object -> `v-<i>`, numbered in order of first appearance in `atoms` (the facts).
 
     Solver counters give the same optimistic task other names from one problem to the next; named
     by position it is the same text, so planners.downward answers it from its cache (78 % of the
