@@ -66,11 +66,13 @@ _PLAN_CACHE: OrderedDict[bytes, TaskPlanResult] = OrderedDict()  # least recentl
 def find_plan(task: GroundTask, timeout_s: float, rename: dict[str, str] | None = None,
               search: tuple[str, ...] = DEFAULT_SEARCH) -> TaskPlanResult:
     """Plan with Fast Downward's search within `timeout_s` [s] of wall-clock time (a repeated task: from
-    the cache; a goal that is not relaxed-reachable: unsolvable without a search). `rename`: object
-    names to write the task with (planners.sas)."""
+    the cache; a goal that is not relaxed-reachable: unsolvable without a search; no time left: a
+    timeout before writing the task). `rename`: object names to write the task with (planners.sas)."""
     start = time.perf_counter()
     if not task.reachable:
         return TaskPlanResult("unsolvable", time_s=time.perf_counter() - start, message="goal not reachable")
+    if timeout_s <= 0:
+        return TaskPlanResult("timeout", message="no time left")
     text = sas.render(task, rename)
     key = hashlib.sha1("\0".join((*search, text)).encode()).digest()
     if key in _PLAN_CACHE:

@@ -20,6 +20,7 @@ from collections.abc import Callable, Iterable
 from dataclasses import dataclass, replace
 
 from mjx_tamp.errors import PlanningError
+from planners.deadline import check
 from planners.logic import Facts, match
 from planners.pddl import EQUALITY, Action, Atom, Domain, Literal
 
@@ -96,12 +97,14 @@ class Grounder:
     def ground(self, facts: Facts, failed: Iterable[Atom], bindings: Callable[[Action], Iterable[dict[str, str]]],
                cost: Callable[[Action, tuple[str, ...]], int], goal: Iterable[Literal]) -> GroundTask:
         """The task from `facts` (static facts and the initial fluent atoms), the `failed` inverted tests,
-        each action's `bindings` of its static positive preconditions, and each ground action's `cost`."""
+        each action's `bindings` of its static positive preconditions, and each ground action's `cost`.
+        Raises planners.deadline.BudgetSpent when the solver's deadline passes meanwhile."""
         failed_in_order = list(failed)  # the order steers the search; sets iterate by string hashes
         failed = set(failed_in_order)
         actions, costs = [], []
         for action in self.domain.actions:
             for binding in bindings(action):
+                check()
                 args = tuple(binding[p] for p in action.params)
                 schema = self._schema(action, args)
                 if schema.action is not None and all(self._holds(a, positive, facts, failed) for a, positive in schema.tests):
@@ -116,6 +119,8 @@ class Grounder:
 
     def _holds(self, atom: Atom, positive: bool, facts: Facts, failed: set[Atom]) -> bool:
         """A static literal's truth."""
+        if atom.pred == EQUALITY:
+            return (atom.args[0] == atom.args[1]) == positive
         if atom.pred in self.inverted:  # used only negated
             return atom in failed
         return (atom in facts) == positive

@@ -30,7 +30,7 @@ from dataclasses import dataclass, field, replace
 from typing import Any
 
 from mjx_tamp.errors import PlanningError
-from planners.deadline import until
+from planners.deadline import BudgetSpent, check, until
 from planners.downward import find_plan
 from planners.grounding import Grounder
 from planners.logic import Facts, match, simulate
@@ -154,8 +154,7 @@ class _Search:
             if not decl.is_test:
                 continue
             for binding in list(match(_positive(decl.domain), self.facts)):
-                if time.perf_counter() >= self.deadline:
-                    return
+                check()
                 inputs = tuple(binding[v] for v in decl.inputs)
                 if (decl.name, inputs) in self.tests_done:
                     continue
@@ -178,13 +177,14 @@ class _Search:
         # is that count at the latest addition per predicate, `matched_at` the count at each match.
         added, last_added, matched_at = 0, {}, {}
         changed = True
-        while changed and time.perf_counter() < self.deadline:
+        while changed:
             changed = False
             for k, decl in enumerate(self.optimistic_streams):
                 if k in matched_at and all(last_added.get(a.pred, 0) <= matched_at[k] for a in decl.domain):
                     continue
                 matched_at[k] = added
                 for binding in list(match(_positive(decl.domain), task.facts)):
+                    check()
                     inputs = tuple(binding[v] for v in decl.inputs)
                     if (decl.name, inputs) in seen:
                         continue
@@ -327,32 +327,33 @@ def _loop(search: _Search, start: float, budget_s: float) -> Plan:
     def not_solved(reason: str) -> Plan:
         return Plan(False, (), time.perf_counter() - start, reason, stats)
 
-    while time.perf_counter() < search.deadline:
-        search.evaluate_tests()
-        task = search.instantiate()
-        if time.perf_counter() >= search.deadline:
-            break
-        result = search.task_plan(task)
-        if result.status == "unsolvable":
-            if search.wake():
+    try:
+        while time.perf_counter() < search.deadline:
+            search.evaluate_tests()
+            task = search.instantiate()
+            result = search.task_plan(task)
+            if result.status == "unsolvable":
+                if search.wake():
+                    continue
+                return not_solved("no task plan exists, even with optimistic stream outputs")
+            if result.status == "error":
+                return not_solved(f"task planner error: {result.message}")
+            if not result.solved:
+                break
+            binding = search.bind(task, result.steps)
+            if binding is None:
                 continue
-            return not_solved("no task plan exists, even with optimistic stream outputs")
-        if result.status == "error":
-            return not_solved(f"task planner error: {result.message}")
-        if not result.solved:
-            break
-        binding = search.bind(task, result.steps)
-        if binding is None:
-            continue
-        search.evaluate_tests()
-        ground = [(name, tuple(binding.get(a, a) for a in args)) for name, args in result.steps]
-        violation = simulate(problem.domain, search.facts, ground, problem.goal)
-        if violation is None:
-            steps = tuple(_step(problem, search.values, name, args) for name, args in ground)
-            return Plan(True, steps, time.perf_counter() - start, "", stats)
-        stats.rejected_bindings += 1
-        search.last_failure = f"concrete plan rejected: {violation.message}"
-        search._blame_producers(violation.literal.atom.args)
+            search.evaluate_tests()
+            ground = [(name, tuple(binding.get(a, a) for a in args)) for name, args in result.steps]
+            violation = simulate(problem.domain, search.facts, ground, problem.goal)
+            if violation is None:
+                steps = tuple(_step(problem, search.values, name, args) for name, args in ground)
+                return Plan(True, steps, time.perf_counter() - start, "", stats)
+            stats.rejected_bindings += 1
+            search.last_failure = f"concrete plan rejected: {violation.message}"
+            search._blame_producers(violation.literal.atom.args)
+    except BudgetSpent:  # in the solver's own loops (planners.deadline.check)
+        pass
     return not_solved(f"not solved within budget ({budget_s:g} s); last failure: {search.last_failure}")
 
 

@@ -1,13 +1,15 @@
 """Grounding the TIAGo domain: derived collisions from failed tests only, never from the block itself;
-unsupported axiom bodies are refused with a clear error."""
+unsupported axiom bodies are refused with a clear error; equality goals; the solver's deadline."""
 
 import os
 import subprocess
 import sys
+import time
 
 import pytest
 
 from mjx_tamp.errors import PlanningError
+from planners.deadline import BudgetSpent, until
 from planners.grounding import Grounder, check_groundable
 from planners.logic import Facts, match
 from planners.pddl import Atom, Literal, load_domain, parse_domain
@@ -22,11 +24,11 @@ def atom(text: str) -> Atom:
     return Atom(pred, tuple(args))
 
 
-def ground_tiago(facts: list[str], failed: list[str]):
+def ground_tiago(facts: list[str], failed: list[str], goal=(Literal(atom("on a goal")),)):
     facts = Facts(atom(f) for f in facts)
     keys = _static_preconditions(DOMAIN)
     return Grounder(DOMAIN, INVERTED).ground(facts, [atom(f) for f in failed], lambda a: match(keys[a.name], facts),
-                                             lambda action, args: action.cost, [Literal(atom("on a goal"))])
+                                             lambda action, args: action.cost, goal)
 
 
 def test_unsafe_pose_comes_from_other_blocks_where_they_are():
@@ -62,3 +64,22 @@ def test_sas_text_does_not_depend_on_the_hash_seed():
     outputs = {subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True,
                               env=os.environ | {"PYTHONHASHSEED": str(seed)}).stdout for seed in (1, 2, 3)}
     assert len(outputs) == 1 and int(outputs.pop().split()[0]) > 5
+
+
+@pytest.mark.parametrize("args, positive, reachable", [(("a", "a"), True, True), (("a", "a"), False, False),
+                                                       (("a", "b"), True, False), (("a", "b"), False, True)])
+def test_equality_in_the_goal_is_decided_on_the_names(args, positive, reachable):
+    task = ground_tiago(["atpose a p1"], [], goal=[Literal(Atom("=", args), positive)])
+    assert task.reachable == reachable
+
+
+def test_grounding_stops_once_the_deadline_passed():
+    facts = Facts([atom("atpose a p1")])
+    grounder = Grounder(DOMAIN, INVERTED)
+
+    def every_param_x(action):  # one binding per action
+        return [dict.fromkeys(action.params, "x")]
+
+    with until(time.perf_counter() - 1.0), pytest.raises(BudgetSpent):
+        grounder.ground(facts, [], every_param_x, lambda action, args: action.cost, [])
+    assert grounder.ground(facts, [], every_param_x, lambda action, args: action.cost, []).reachable
