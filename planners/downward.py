@@ -67,7 +67,8 @@ def find_plan(task: GroundTask, timeout_s: float, rename: dict[str, str] | None 
               search: tuple[str, ...] = DEFAULT_SEARCH) -> TaskPlanResult:
     """Plan with Fast Downward's search within `timeout_s` [s] of wall-clock time (a repeated task: from
     the cache; a goal that is not relaxed-reachable: unsolvable without a search; no time left: a
-    timeout before writing the task). `rename`: object names to write the task with (planners.sas)."""
+    timeout before writing the task; the solver's deadline passing while it is written: BudgetSpent).
+    `rename`: object names to write the task with (planners.sas)."""
     start = time.perf_counter()
     if not task.reachable:
         return TaskPlanResult("unsolvable", time_s=time.perf_counter() - start, message="goal not reachable")

@@ -158,6 +158,7 @@ class Grounder:
             body = [Literal(Atom(FAILED_PREFIX + l.atom.pred, l.atom.args)) if l.atom.pred in self.inverted else l
                     for l in axiom.body]
             for binding in match(body, universe):
+                check()
                 head = axiom.head.substitute(binding)
                 conditions = tuple(dict.fromkeys(l.atom.substitute(binding) for l in axiom.body if l.atom.pred in self.fluent))
                 out.setdefault((head, conditions), GroundAxiom(head, conditions))
@@ -165,12 +166,14 @@ class Grounder:
 
 
 def _prune(init, actions, costs, axioms, goal) -> GroundTask:
-    """Keep what relaxed reachability (deletes and negative conditions ignored) can reach from `init`."""
+    """Keep what relaxed reachability (deletes and negative conditions ignored) can reach from `init`.
+    Raises planners.deadline.BudgetSpent when the solver's deadline passes meanwhile."""
     missing = []  # per rule (actions, then axioms): positive conditions not yet reached
     waiting = defaultdict(list)  # atom -> rules that wait for it
     rules = [(a.pre, a.add) for a in actions] + [(tuple((b, True) for b in ax.body), (ax.head,)) for ax in axioms]
     ready = []
     for i, (pre, _) in enumerate(rules):
+        check()
         needs = [a for a, positive in pre if positive]
         missing.append(len(needs))
         for atom in needs:
@@ -188,6 +191,7 @@ def _prune(init, actions, costs, axioms, goal) -> GroundTask:
         if atom in reached:
             continue
         reached.add(atom)
+        check()
         for i in waiting.get(atom, ()):
             missing[i] -= 1
             if missing[i] == 0:

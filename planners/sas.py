@@ -2,10 +2,12 @@
 (value 0: true, 1: false), one per derived atom (axiom layer 0, false by default), an operator per
 ground action named "<action> <args>" (the search writes its plan as "(<action> <args>)"), a rule per
 ground axiom, and the action costs as the metric. No mutex groups: the search does not need them.
-`rename` maps object names (the solver's canonical names), so equal tasks give equal text."""
+`rename` maps object names (the solver's canonical names), so equal tasks give equal text. Inside a
+solve, rendering raises planners.deadline.BudgetSpent once the solver's deadline has passed."""
 
 from __future__ import annotations
 
+from planners.deadline import check
 from planners.grounding import GroundTask
 from planners.pddl import Atom
 
@@ -32,6 +34,7 @@ def render(task: GroundTask, rename: dict[str, str] | None = None) -> str:
     lines += [f"{var[a]} {TRUE if positive else FALSE}" for a, positive in task.goal]
     lines += ["end_goal", str(len(task.actions))]
     for action, cost in zip(task.actions, task.costs):
+        check()
         # conditions on atoms that are never true hold when negated (the only way they are left here)
         pre = {var[a]: TRUE if positive else FALSE for a, positive in action.pre if a in var}
         post = {var[a]: FALSE for a in action.delete if a in var} | {var[a]: TRUE for a in action.add}

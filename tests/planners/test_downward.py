@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 
 from planners import sas
+from planners.deadline import BudgetSpent, until
 from planners.downward import find_plan
 from planners.grounding import Grounder
 from planners.logic import Facts, State, match
@@ -73,6 +74,13 @@ def test_reachability_prunes_actions_and_conditions():
     assert atom("at e") not in ground_task.fluents and not ground_task.derived  # no danger can be derived
     # go a b: no prevail condition (the negated danger is dropped), (at a) true -> false, two atoms made true
     assert "begin_operator\ngo a b\n0\n3\n0 0 0 1\n" in sas.render(ground_task)
+
+
+def test_writing_the_task_stops_once_the_solver_deadline_passed():
+    ground_task = task(LINE)
+    with until(time.perf_counter() - 1.0), pytest.raises(BudgetSpent):
+        find_plan(ground_task, timeout_s=10)  # its own limit is not spent: the solver's deadline is
+    assert find_plan(ground_task, timeout_s=10).solved
 
 
 def test_time_limit_is_kept_and_errors_are_reported():

@@ -83,3 +83,13 @@ def test_grounding_stops_once_the_deadline_passed():
     with until(time.perf_counter() - 1.0), pytest.raises(BudgetSpent):
         grounder.ground(facts, [], every_param_x, lambda action, args: action.cost, [])
     assert grounder.ground(facts, [], every_param_x, lambda action, args: action.cost, []).reachable
+
+
+def test_the_passes_after_the_action_bindings_stop_once_the_deadline_passed():
+    # no action binding, so only the axioms and the reachability pass can notice the deadline
+    facts = Facts(atom(f) for f in ["pose a p1", "pose a p2", "pose b p3", "atpose a p1", "atpose b p3"])
+    grounder = Grounder(DOMAIN, INVERTED)
+    failed = [atom("cfreeposepose a p2 b p3")]
+    with until(time.perf_counter() - 1.0), pytest.raises(BudgetSpent):
+        grounder.ground(facts, failed, lambda action: [], lambda action, args: action.cost, [])
+    assert grounder.ground(facts, failed, lambda action: [], lambda action, args: action.cost, []).axioms
