@@ -81,13 +81,14 @@ class State:
         if atom.pred == EQUALITY:
             value = atom.args[0] == atom.args[1]
         elif atom.pred in self._axioms:
-            value = any(True for _ in self._derivations(atom))
+            value = any(True for _ in self.derivations(atom))
         else:
             value = atom in self.facts
         return value == literal.positive
 
-    def _derivations(self, atom: Atom) -> Iterator[dict[str, str]]:
-        for axiom in self._axioms[atom.pred]:
+    def derivations(self, atom: Atom) -> Iterator[dict[str, str]]:
+        """The bindings of the rules' variables that derive a ground `atom` (none: it is false)."""
+        for axiom in self._axioms.get(atom.pred, ()):
             binding = dict(zip(axiom.head.args, atom.args))
             yield from match(axiom.body, self, binding)
 
@@ -156,6 +157,8 @@ def _pattern(pattern: tuple[str, ...], binding: dict[str, str]):
 class Violation:
     literal: Literal  # the ground condition that is false
     message: str
+    # a negated derived condition: the objects of every derivation of its atom (what makes it true)
+    because_of: tuple[str, ...] = ()
 
 
 def simulate(domain: Domain, init: Facts, steps: Iterable[tuple[str, tuple[str, ...]]], goal: Iterable[Literal]) -> Violation | None:
@@ -168,7 +171,9 @@ def simulate(domain: Domain, init: Facts, steps: Iterable[tuple[str, tuple[str, 
         for literal in action.precondition:
             ground = Literal(literal.atom.substitute(binding), literal.positive)
             if not state.holds(ground):
-                return Violation(ground, f"step {k} ({name} {' '.join(args)}): precondition {ground} is false")
+                because_of = () if ground.positive else tuple(dict.fromkeys(
+                    v for d in state.derivations(ground.atom) for v in d.values() if v not in ground.atom.args))
+                return Violation(ground, f"step {k} ({name} {' '.join(args)}): precondition {ground} is false", because_of)
         for atom in action.delete:
             state.facts.discard(atom.substitute(binding))
         for atom in action.add:

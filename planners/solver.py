@@ -351,7 +351,8 @@ def _loop(search: _Search, start: float, budget_s: float) -> Plan:
                 return Plan(True, steps, time.perf_counter() - start, "", stats)
             stats.rejected_bindings += 1
             search.last_failure = f"concrete plan rejected: {violation.message}"
-            search._blame_producers(violation.literal.atom.args)
+            # e.g. a push goal that collides with a block placed earlier in the plan: both are to blame
+            search._blame_producers((*violation.literal.atom.args, *violation.because_of))
     except BudgetSpent:  # in the solver's own loops (planners.deadline.check)
         pass
     return not_solved(f"not solved within budget ({budget_s:g} s); last failure: {search.last_failure}")

@@ -42,6 +42,16 @@ def test_simulate_reports_the_first_false_precondition():
     assert violation.message.startswith("step 1") and violation.literal == Literal(atom("atbconf q0"))
 
 
+def test_a_false_negated_derived_precondition_names_what_derives_it():
+    domain = load_domain()
+    init = Facts([atom(f) for f in ["kin a p1 g q t", "atgrasp a g", "atbconf q", "atraj t", "pose a p1",
+                                    "pose b p2", "atpose b p2", "pose c p3", "atpose c p3", "cfreeposepose a p1 c p3",
+                                    "cfreetrajpose t b p2", "cfreetrajpose t c p3"]])
+    violation = simulate(domain, init, [("place", ("a", "p1", "g", "q", "t"))], [])
+    assert violation.literal == Literal(atom("unsafepose a p1"), positive=False)
+    assert violation.because_of == ("b", "p2")  # c at p3 is collision-free
+
+
 def test_facts_iterate_in_insertion_order_whatever_the_hash_seed():
     """Matching order steers the solver's search; string hashes change with every interpreter."""
     names = [f"p{i}" for i in range(50)]

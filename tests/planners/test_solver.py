@@ -49,6 +49,24 @@ def test_collision_tests_reject_bindings():
     assert skills.index("place") < skills.index("align")  # the graspable block moves out of the way first
 
 
+def test_a_pose_that_blocks_later_steps_is_blamed_too():
+    # the graspable block's first region pose takes every push goal's place: only another pose for
+    # it lets the push through, and the rejected push names that pose only through its derivation
+    poses = iter(["blocking", *(f"pose-{k}" for k in range(1000))])
+
+    def sample_pose(o, r):
+        while True:
+            yield (next(poses) if (o, r) == ("obj_1", "region") else f"pose-{o}-{r}",)
+
+    def pose_test(o, p, o2, p2):  # push goals are named goal-...
+        return not ("blocking" in (p, p2) and (p.startswith("goal") or p2.startswith("goal")))
+
+    plan = solve(fake_problem(2, **{"sample-pose": sample_pose, "test-cfree-pose-pose": pose_test}), budget_s=10)
+    assert plan.solved, plan.reason
+    placed = [s.args["p"] for s in plan.steps if s.name == "place"]
+    assert placed[-1] != "blocking"
+
+
 def test_unsolvable_problem_ends_within_budget():
     def never(o, p, r):
         while True:
