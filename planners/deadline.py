@@ -1,8 +1,8 @@
 """The solver's wall-clock deadline, readable by long-running stream functions.
 
 `solve` runs inside `until(deadline)`; streams call `remaining_s()` to shorten their own time limits
-(motion planning) or stop sampling, and the solver's own long loops (stream instantiation, grounding)
-call `check()`, so that no step carries the solver far past its budget.
+(motion planning) or stop sampling, and the solver's own long loops (stream instantiation, grounding,
+writing the SAS text) call `check()`, so that no step carries the solver far past its budget.
 """
 
 from __future__ import annotations
