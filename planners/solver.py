@@ -11,7 +11,10 @@ Loop until the budget is spent:
 3. ground the task over concrete and optimistic facts (planners.grounding) and let Fast Downward's
    search plan on it; a ground action costs its own cost plus
    the costs of the optimistic instances its arguments depend on, and an instance's cost doubles with
-   each failure, so plans prefer concrete values and streams that have not failed;
+   each failure, so plans prefer concrete values and streams that have not failed. An instance on
+   one optimistic input is priced likewise by the stream's calls on its other inputs with any value
+   for that one (an arm that reached no placement from a base in 6 tries makes the next placement
+   from there cost 64, so the planner moves the base);
 4. call the streams the plan depends on, in order, binding each optimistic output to the concrete
    value returned; on a failure, record it against the instance (and, in cost, against the
    producers of its inputs), and replan;
@@ -104,6 +107,8 @@ class _Search:
     producers: dict[str, _Instance] = field(default_factory=dict)  # concrete object -> the instance that made it
     tests_done: set[tuple] = field(default_factory=set)
     names: itertools.count = field(default_factory=itertools.count)
+    # (stream, inputs with one None for any value) -> [calls, successes] of the instances that match
+    partial_inputs: dict[tuple, list[int]] = field(default_factory=dict)
     # optimistic outputs keep their names from one task to the next (the grounder reuses its work on them)
     optimistic_names: dict[tuple, tuple[str, ...]] = field(default_factory=dict)
     last_failure: str = "no stream was called"
@@ -144,10 +149,30 @@ class _Search:
                     instance.exhausted = True
             else:
                 instance.failures_in_a_row = 0
+            self._count_partial_inputs(decl, inputs, succeeded=out is not None)
             return out
         finally:
             _count(self.stats.stream_calls, decl.name, 1)
             _count(self.stats.stream_time_s, decl.name, time.perf_counter() - start)
+
+    def _count_partial_inputs(self, decl: StreamDecl, inputs: tuple[str, ...], succeeded: bool) -> None:
+        """Count the call under each of its inputs replaced by None (any value)."""
+        for k in range(len(inputs)):
+            counts = self.partial_inputs.setdefault((decl.name, _any_value_at(inputs, k)), [0, 0])
+            counts[0] += 1
+            counts[1] += succeeded
+
+    def _untried_cost(self, decl: StreamDecl, inputs: tuple[str, ...], optimistic) -> int:
+        """The cost of an instance not yet called. With exactly one input in `optimistic`:
+        2 ** (failures // (successes + 1)) over the stream's calls on the other inputs with any
+        value for that one. Else 1: with concrete inputs only, there is no new value to price;
+        with several optimistic ones, failures with other values of them are no evidence against
+        the concrete ones."""
+        optimistic_at = [k for k, a in enumerate(inputs) if a in optimistic]
+        if len(optimistic_at) != 1:
+            return 1
+        calls, successes = self.partial_inputs.get((decl.name, _any_value_at(inputs, optimistic_at[0])), (0, 0))
+        return 2 ** min((calls - successes) // (successes + 1), MAX_COST_DOUBLINGS)
 
     def evaluate_tests(self) -> None:
         for decl in self.problem.streams:
@@ -203,7 +228,8 @@ class _Search:
                     outputs = self.optimistic_names.setdefault(
                         (decl.name, inputs), tuple(f"{OPTIMISTIC_PREFIX}{v[1:]}_{next(self.names)}" for v in decl.outputs))
                     ancestors = frozenset({index}).union(*(task.instances[task.producer[a]].ancestors for a in inputs if a in task.producer))
-                    task.instances.append(_Optimistic(decl, inputs, outputs, instance.cost if instance else 1, ancestors))
+                    cost = instance.cost if instance else self._untried_cost(decl, inputs, task.producer)
+                    task.instances.append(_Optimistic(decl, inputs, outputs, cost, ancestors))
                     binding.update(zip(decl.outputs, outputs))
                     for name in outputs:
                         depth[name] = level + 1
@@ -282,6 +308,10 @@ class _Search:
             instance.failures_in_a_row = 0
             instance.blamed = max(instance.blamed, instance.calls - instance.failures)
         return bool(dormant)
+
+
+def _any_value_at(inputs: tuple[str, ...], k: int) -> tuple[str | None, ...]:
+    return (*inputs[:k], None, *inputs[k + 1:])
 
 
 def _canonical_names(atoms: list[Atom], keep) -> dict[str, str]:

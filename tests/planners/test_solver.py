@@ -1,3 +1,4 @@
+import itertools
 import time
 from collections import Counter
 
@@ -65,6 +66,55 @@ def test_a_pose_that_blocks_later_steps_is_blamed_too():
     assert plan.solved, plan.reason
     placed = [s.args["p"] for s in plan.steps if s.name == "place"]
     assert placed[-1] != "blocking"
+
+
+def test_a_base_that_reaches_no_placement_is_left():
+    # the arm reaches no region pose from the base it picked the block from, and each pose it
+    # missed is taken by then (a crowded region): only placing from another base succeeds
+    names = itertools.count()
+    pick_bases, missed = set(), set()
+
+    def ik(o, p, g):
+        while True:
+            q = f"q{next(names)}"
+            if p == "pinit1":
+                pick_bases.add(q)
+            yield q, "grasp-traj"
+
+    def ik_at_base(o, p, g, q):
+        while True:
+            reached = q not in pick_bases or p == "pinit1"
+            if not reached:
+                missed.add(p)
+            yield ("grasp-traj",) if reached else None
+
+    def pose_test(o, p, o2, p2):
+        return not {p, p2} & missed
+
+    plan = solve(fake_problem(2, **{"inverse-kinematics": ik, "inverse-kinematics-at-base": ik_at_base,
+                                    "test-cfree-pose-pose": pose_test}), budget_s=10)
+    assert plan.solved, plan.reason
+    assert len(missed) <= 6
+    pick, place = (next(s for s in plan.steps if s.name == name) for name in ("pick", "place"))
+    assert pick.args["q"] != place.args["q"]
+
+
+def test_push_goals_no_alignment_reaches_are_given_up_for_others():
+    # the first three goals are out of reach whatever the alignment: new alignments for them
+    # must soon cost more than a new goal
+    goals = iter([*(f"unreachable-{k}" for k in range(3)), *(f"goal-{k}" for k in range(1000))])
+
+    def push_goal(o, p, r):
+        while True:
+            yield (next(goals),)
+
+    def reach(o, p1, p2, a):
+        while True:
+            yield None if p2.startswith("unreachable") else (f"q-{p2}", "align-traj")
+
+    plan = solve(fake_problem(1, **{"sample-push-goal": push_goal, "inverse-reachable-kinematics": reach}), budget_s=10)
+    assert plan.solved, plan.reason
+    assert plan.stats.stream_failures["inverse-reachable-kinematics"] <= 15
 
 
 def test_unsolvable_problem_ends_within_budget():
