@@ -76,7 +76,7 @@ def test_a_base_that_reaches_no_placement_is_left():
 
     def ik(o, p, g):
         while True:
-            q = f"q{next(names)}"
+            q = f"base-{next(names)}"
             if p == "pinit1":
                 pick_bases.add(q)
             yield q, "grasp-traj"
@@ -95,8 +95,8 @@ def test_a_base_that_reaches_no_placement_is_left():
                                     "test-cfree-pose-pose": pose_test}), budget_s=10)
     assert plan.solved, plan.reason
     assert len(missed) <= 6
-    pick, place = (next(s for s in plan.steps if s.name == name) for name in ("pick", "place"))
-    assert pick.args["q"] != place.args["q"]
+    last_place = [s for s in plan.steps if s.name == "place"][-1]
+    assert last_place.args["p"] != "pinit1" and last_place.args["q"] not in pick_bases
 
 
 def test_push_goals_no_alignment_reaches_are_given_up_for_others():
