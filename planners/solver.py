@@ -9,12 +9,12 @@ Loop until the budget is spent:
    `dormant_after` calls failed, nor while none of its values has yet been found wanting (a
    consumer failed on it), until the task planner finds no plan without it;
 3. ground the task over concrete and optimistic facts (planners.grounding) and let Fast Downward's
-   search plan on it; a ground action costs its own cost plus
-   the costs of the optimistic instances its arguments depend on, and an instance's cost doubles with
-   each failure, so plans prefer concrete values and streams that have not failed. An instance on
-   one optimistic input is priced likewise by the stream's calls on its other inputs with any value
-   for that one (an arm that reached no placement from a base in 6 tries makes the next placement
-   from there cost 64, so the planner moves the base);
+   search plan on it; a ground action costs its own cost plus the costs of the optimistic instances
+   that made its arguments (not of those they were built on: each level would pay for the ones below
+   again), and an instance's cost doubles with each failure, so plans prefer concrete values and
+   streams that have not failed. An instance on one optimistic input is priced likewise by the
+   stream's calls on its other inputs with any value for that one (an arm that reached no placement
+   from a base in 6 tries makes the next placement from there cost 64, so the planner moves the base);
 4. call the streams the plan depends on, in order, binding each optimistic output to the concrete
    value returned; on a failure, record it against the instance (and, in cost, against the
    producers of its inputs), and replan;
@@ -247,8 +247,8 @@ class _Search:
             facts.add(atom)
 
         def cost(action, args):
-            depends = frozenset().union(*(task.instances[task.producer[a]].ancestors for a in args if a in task.producer))
-            return action.cost + sum(task.instances[i].cost for i in depends)
+            made_by = {task.producer[a] for a in args if a in task.producer}
+            return action.cost + sum(task.instances[i].cost for i in made_by)
 
         ground_task = self.grounder.ground(facts, self.failed_tests, lambda action: match(self.action_keys[action.name], facts),
                                            cost, self.problem.goal)

@@ -7,7 +7,8 @@ import pytest
 from mjx_tamp.errors import PlanningError
 from planners.pddl import Atom, Literal
 from planners.problem import Problem
-from planners.solver import solve
+from planners.plan import SolveStats
+from planners.solver import DEFAULT_DORMANT_AFTER, DEFAULT_MAX_DEPTH, _Search, solve
 from tests.planners.conftest import fake_problem
 
 
@@ -115,6 +116,22 @@ def test_push_goals_no_alignment_reaches_are_given_up_for_others():
     plan = solve(fake_problem(1, **{"sample-push-goal": push_goal, "inverse-reachable-kinematics": reach}), budget_s=10)
     assert plan.solved, plan.reason
     assert plan.stats.stream_failures["inverse-reachable-kinematics"] <= 15
+
+
+def test_an_action_pays_for_the_instances_that_made_its_arguments_only():
+    # the first plan: move to an optimistic base, align, push, on instances not yet called (cost 1
+    # each); the base motion's trajectory is built on the base, which is built on the push goal,
+    # but the motion pays only for the trajectory's instance and the base's
+    problem = fake_problem(1)
+    search = _Search(problem, time.perf_counter() + 20, DEFAULT_MAX_DEPTH, DEFAULT_DORMANT_AFTER, SolveStats())
+    search.evaluate_tests()
+    task = search.instantiate()
+    result = search.task_plan(task)
+    assert result.solved and [name for name, _ in result.steps] == ["move_base", "align", "push"]
+    made_by = [{task.producer[a] for a in args if a in task.producer} for _, args in result.steps]
+    assert all(task.instances[i].cost == 1 for used in made_by for i in used)
+    actions = sum(problem.domain.action_by_name[name].cost for name, _ in result.steps)
+    assert result.cost == actions + sum(len(used) for used in made_by)
 
 
 def test_unsolvable_problem_ends_within_budget():
