@@ -5,10 +5,11 @@ itself, so Fast Downward's Python translator, which took about two thirds of a 3
 runs) and runs the `downward` search binary under a wall-clock limit: a search that would outlast it
 is killed, so a call never outlasts its timeout by more than process start-up.
 
-The search is deterministic, so each process keeps the last `PLAN_CACHE_SIZE` solved or unsolvable
-answers by the hash of (search, SAS) text: the focused solver often poses the very same optimistic
-task again, within a problem and across problems of one scene family (the solver's canonical object
-names make equal tasks equal text). Timeouts and errors are not kept.
+Each process keeps the last `PLAN_CACHE_SIZE` solved or unsolvable answers by the hash of (search,
+SAS) text (the search is deterministic but for the improving phase's time limit): the focused
+solver often poses the very same optimistic task again, within a problem and across problems of one
+scene family (the solver's canonical object names make equal tasks equal text). Timeouts and errors
+are not kept.
 """
 
 from __future__ import annotations
@@ -28,8 +29,16 @@ from planners import sas
 from planners.grounding import GroundTask
 
 # Lazy weighted A* (w = 3) on the FF heuristic with its preferred operators (FF supports derived
-# predicates). Eager weighted A* without preferred operators took minutes on some optimistic tasks.
-DEFAULT_SEARCH = ("--evaluator", "h=ff()", "--search", "lazy_wastar([h], preferred=[h], w=3)")
+# predicates), then eager weighted A* (w = 3, no preferred operators) for at most IMPROVE_S [s],
+# pruned by the first plan's cost, for a cheaper plan. Eager weighted A* alone took minutes on some
+# optimistic tasks; the lazy search's plan can be far dearer than need be: 365 where the eager one
+# finds 22 on a 3-block task whose failed streams made that plan dear, and the solver then calls
+# the failing streams again. (Eager with w = 1 for 0.5 s found cheaper plans, but its time lost
+# 4-block problems; BENCHMARKS, TAMP.)
+IMPROVE_S = 0.15
+DEFAULT_SEARCH = ("--evaluator", "h=ff()", "--search",
+                  f"iterated([lazy_wastar([h], preferred=[h], w=3), eager_wastar([h], w=3, max_time={IMPROVE_S})], "
+                  "repeat_last=false)")
 SEARCH_UNSOLVABLE = (11, 12)  # Fast Downward exit codes: unsolvable (incomplete / complete search)
 PLAN_CACHE_SIZE = 4096  # answers kept per process (a few MB; memory stays flat over long collections)
 
@@ -94,9 +103,10 @@ def _search(sas_text: str, timeout_s: float, search: tuple[str, ...], start: flo
         with open(tmp_dir / "task.sas") as stdin:
             command = [str(downward_bin_dir() / "downward"), *search, "--internal-plan-file", "plan.txt"]
             status = _run(command, tmp_dir, start + timeout_s, stdin=stdin)
-        if status is not None:
+        plan = _last_plan(tmp_dir)
+        if status is not None and not (status[0] == "timeout" and plan.exists()):  # killed while improving: keep
             return _finish(status, start, "search")
-        steps, cost = _read_plan(tmp_dir / "plan.txt")
+        steps, cost = _read_plan(plan)
     return TaskPlanResult("solved", steps, cost, time.perf_counter() - start)
 
 
@@ -120,6 +130,12 @@ def _run(cmd, cwd: Path, deadline: float, stdin=None) -> tuple[str, str] | None:
 def _finish(status: tuple[str, str], start: float, stage: str) -> TaskPlanResult:
     kind, message = status
     return TaskPlanResult(kind, time_s=time.perf_counter() - start, message=f"{stage}: {message}")
+
+
+def _last_plan(folder: Path) -> Path:
+    """The cheapest plan: an iterated search writes plan.txt.1, plan.txt.2, … each cheaper than the last."""
+    numbered = sorted(folder.glob("plan.txt.*"), key=lambda p: int(p.suffix[1:]))
+    return numbered[-1] if numbered else folder / "plan.txt"
 
 
 def _read_plan(path: Path) -> tuple[tuple[tuple[str, tuple[str, ...]], ...], int | None]:

@@ -38,11 +38,12 @@ def atom(text: str) -> Atom:
     return Atom(pred, tuple(args))
 
 
-def task(facts: list[str], failed: list[str] = (), goal: str = "at c"):
+def task(facts: list[str], failed: list[str] = (), goal: str = "at c", costs: dict | None = None):
+    """`costs`: ground action arguments -> cost, in place of the action's own (as the solver prices them)."""
     facts = Facts(atom(f) for f in facts)
     static = {"go": [Literal(atom("link ?x ?y"))], "disarm": [Literal(atom("near ?m ?x"))]}
     return Grounder(DOMAIN, INVERTED).ground(facts, [atom(f) for f in failed], lambda a: match(static[a.name], facts),
-                                             lambda action, args: action.cost, [Literal(atom(goal))])
+                                             lambda action, args: (costs or {}).get(args, action.cost), [Literal(atom(goal))])
 
 
 LINE = ["at a", "link a b", "link b c"]
@@ -58,6 +59,20 @@ def test_inverted_tests_count_only_where_they_failed():
     assert find_plan(task(mined), timeout_s=10).solved  # no failed test: out of reach of b
     result = find_plan(task(mined + ["near m a"], failed=["reach m b"]), timeout_s=10)
     assert result.solved and result.steps[0] == ("disarm", ("m", "a")) and result.cost == 5
+
+
+def test_the_default_search_returns_a_cheaper_plan_than_its_first():
+    # going to c directly costs 2, through b 2 + 1: the lazy search alone answers through b
+    triangle = task(["at a", "link a b", "link b c", "link a c"], costs={("a", "b"): 2, ("b", "c"): 1, ("a", "c"): 2})
+    lazy_only = ("--evaluator", "h=ff()", "--search", "lazy_wastar([h], preferred=[h], w=3)")
+    assert find_plan(triangle, timeout_s=10, search=lazy_only).cost == 3
+    result = find_plan(triangle, timeout_s=10)
+    assert result.solved and result.steps == (("go", ("a", "c")),) and result.cost == 2
+    # a search killed while it looks for a cheaper plan answers with the cheapest it has found
+    forever = ("--evaluator", "h=ff()", "--search", "iterated([lazy_wastar([h], preferred=[h], w=3), "
+               "eager_wastar([h], w=1)], repeat_last=true, continue_on_solve=true, pass_bound=false)")
+    killed = find_plan(triangle, timeout_s=1.0, search=forever)
+    assert killed.solved and killed.cost == 2
 
 
 def test_unsolvable_and_unreachable_tasks():
