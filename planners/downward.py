@@ -133,7 +133,7 @@ def _finish(status: tuple[str, str], start: float, stage: str) -> TaskPlanResult
 
 
 def _last_plan(folder: Path) -> Path:
-    """The cheapest plan: an iterated search writes plan.txt.1, plan.txt.2, … each cheaper than the last."""
+    """The cheapest plan: an iterated search writes plan.txt.1, plan.txt.2, …, each cheaper than the one before."""
     numbered = sorted(folder.glob("plan.txt.*"), key=lambda p: int(p.suffix[1:]))
     return numbered[-1] if numbered else folder / "plan.txt"
 
