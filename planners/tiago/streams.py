@@ -51,7 +51,7 @@ class StreamConfig:
     reach_down_m: tuple[float, float] = (0.38, 0.80)
     reach_side_m: tuple[float, float] = (0.30, 0.88)
     base_tries: int = 30  # base samples per IK attempt before giving up
-    reach_filter_m: tuple[float, float] = (0.40, 0.78)  # the planar reach test of push goals (reliable band)
+    reach_filter_m: tuple[float, float] = (0.40, 0.78)  # push goals' planar reach test: this band, then all of reach_down/side_m
     reach_filter_samples: int = 64
     reach_filter_margin_m: float = 0.02
     base_yaw_noise_rad: float = 0.5
@@ -95,30 +95,14 @@ class TiagoStreams:
     def sample_push_goal(self, obj: str, p1: ObjPose, area: str) -> Iterator[tuple | None]:
         """Into the region: the nearest of a few uniform samples that some base could push to from
         p1 (short pushes reach and succeed more often); on the table: a stop within push range
-        that can be pushed to and from which the region can. The block keeps its yaw (it moves as if
-        attached to the gripper)."""
-        cfg, block_size = self.config, self._size(obj)
-        center, size, margin = self.areas[area]
-        into_region = area == "region"
-        n_candidates = cfg.goal_candidates if into_region else 1
+        that can be pushed to and from which the region can. Goals within the reliable reach band
+        come first; only where there are none, goals within all the gripper's reach. The block
+        keeps its yaw (it moves as if attached to the gripper)."""
+        cfg = self.config
+        reach_m = (min(cfg.reach_down_m[0], cfg.reach_side_m[0]), max(cfg.reach_down_m[1], cfg.reach_side_m[1]))
         while True:
-            candidates = []
-            for _ in range(cfg.sample_tries):
-                if into_region:
-                    sample = sample_placement(self.rng, block_size, center, size, self.world.support_z, p1.yaw, cfg.goal_margin_m)
-                else:
-                    sample = self._sample_stop(block_size, p1)
-                if sample is None:
-                    continue
-                goal = self._pose(obj, sample)
-                if self._push_reachable(p1, goal) and (into_region or self._region_reachable_from(goal)):
-                    candidates.append(goal)
-                    if len(candidates) == n_candidates:
-                        break
-            if not candidates:
-                yield None
-                continue
-            yield (min(candidates, key=lambda g: np.linalg.norm(g.p_world[:2] - p1.p_world[:2])),)
+            goal = self._push_goal(obj, p1, area, cfg.reach_filter_m) or self._push_goal(obj, p1, area, reach_m)
+            yield None if goal is None else (goal,)
 
     def sample_grasp(self, obj: str) -> Iterator[tuple]:
         cfg, size, gripper = self.config, self._size(obj), self.world.gripper
@@ -300,14 +284,34 @@ class TiagoStreams:
         half = 0.5 * np.asarray(size) - margin - footprint_half_extent(block_size, p1.yaw)
         return (p, p1.yaw) if np.all(np.abs(p[:2] - np.asarray(center)) <= half) else None
 
-    def _push_reachable(self, p1: ObjPose, p2: ObjPose) -> bool:
+    def _push_goal(self, obj: str, p1: ObjPose, area: str, band_m: tuple[float, float]) -> ObjPose | None:
+        """One draw of sample_push_goal with the planar reach test's band `band_m`, or None."""
+        cfg, block_size = self.config, self._size(obj)
+        center, size, _ = self.areas[area]
+        into_region = area == "region"
+        candidates = []
+        for _ in range(cfg.sample_tries):
+            if into_region:
+                sample = sample_placement(self.rng, block_size, center, size, self.world.support_z, p1.yaw, cfg.goal_margin_m)
+            else:
+                sample = self._sample_stop(block_size, p1)
+            if sample is None:
+                continue
+            goal = self._pose(obj, sample)
+            if self._push_reachable(p1, goal, band_m) and (into_region or self._region_reachable_from(goal, band_m)):
+                candidates.append(goal)
+                if len(candidates) == (cfg.goal_candidates if into_region else 1):
+                    break
+        return min(candidates, key=lambda g: np.linalg.norm(g.p_world[:2] - p1.p_world[:2]), default=None)
+
+    def _push_reachable(self, p1: ObjPose, p2: ObjPose, band_m: tuple[float, float]) -> bool:
         """Whether some base position clear of the table has both ends of the push from p1 to p2
-        within the gripper's reach (a cheap planar test before any IK)."""
+        within `band_m` of its centre (a cheap planar test before any IK)."""
         cfg, w = self.config, self.world
         d = push_direction(p1.p_world, p2.p_world)
         start = p1.p_world[:2] - d * (extent_along(self._size(p1.obj), p1.yaw, d) + cfg.push_gap_m)
         end = start + p2.p_world[:2] - p1.p_world[:2]
-        lo, hi = cfg.reach_filter_m
+        lo, hi = band_m
         r = self.rng.uniform(lo, hi, cfg.reach_filter_samples)
         psi = self.rng.uniform(-np.pi, np.pi, cfg.reach_filter_samples)
         bases = end + r[:, None] * np.column_stack([np.cos(psi), np.sin(psi)])
@@ -317,12 +321,12 @@ class TiagoStreams:
                 return True
         return False
 
-    def _region_reachable_from(self, p1: ObjPose) -> bool:
+    def _region_reachable_from(self, p1: ObjPose, band_m: tuple[float, float]) -> bool:
         center, size, _ = self.areas["region"]
         block_size = self._size(p1.obj)
         for _ in range(self.config.goal_candidates):
             sample = sample_placement(self.rng, block_size, center, size, self.world.support_z, p1.yaw, self.config.goal_margin_m)
-            if sample is not None and self._push_reachable(p1, self._pose(p1.obj, sample)):
+            if sample is not None and self._push_reachable(p1, self._pose(p1.obj, sample), band_m):
                 return True
         return False
 

@@ -2,6 +2,7 @@
 MuJoCo, bad input."""
 
 import dataclasses
+import itertools
 
 import numpy as np
 import pytest
@@ -52,6 +53,20 @@ def test_streams_sample_goals_in_the_region_and_grasps_under_the_palm(scene):
     (grasp,) = next(fns["sample-grasp"]("obj_0"))
     depth = 0.5 * scene.objects[0].size_m[2] - grasp.T_obj_ee[2, 3]
     assert 0.0 < depth < -world.gripper.palm_front_m  # palm stays above the block's top
+
+
+def test_a_block_half_a_metre_from_every_table_edge_gets_a_push_goal_that_ik_reaches():
+    scene = build_scene(SceneConfig(n_objects=1, n_pushable=1, seed=48))  # block at x = 0.01, y = 0.24 m
+    edge_m = 0.5 * np.asarray(scene.table.size_xy) - np.abs(np.asarray(scene.objects[0].p_world_init[:2]))
+    assert np.all(edge_m > 0.48)
+    problem = build_problem(scene, seed=0)
+    fns, p_init = problem.stream_fns, problem.values["pinit0"]
+    goals = [g[0] for g in itertools.islice(fns["sample-push-goal"]("obj_0", p_init, "region"), 5) if g is not None]
+    assert goals, "the planar reach test refused every push goal"
+    goal = goals[0]
+    pushes = (next(fns["inverse-reachable-kinematics"]("obj_0", p_init, goal, align))
+              for (align,) in fns["sample-align"]("obj_0", p_init, goal))
+    assert any(push is not None for push in pushes)
 
 
 def test_one_block_is_solved_with_concrete_trajectories(solved):
