@@ -1,8 +1,9 @@
 """An adaptive PDDLStream-style solver (after Garrett et al., ICAPS 2020).
 
 Loop until the budget is spent:
-1. evaluate every collision test whose inputs are all concrete (tests are cheap: eager); the task
-   planner sees only the failures of those the domain uses negated (see planners.grounding);
+1. evaluate every test (collision, reach) whose inputs are all concrete (tests are cheap: eager);
+   the task planner sees only the failures of those the domain uses negated (see
+   planners.grounding), and a stream whose domain needs a test's fact is offered only where it passed;
 2. instantiate streams optimistically: each stream instance on concrete inputs offers one optimistic
    output while it may be needed, and instances on optimistic inputs chain up to `max_depth`; tests
    on optimistic inputs are assumed to pass. An instance offers nothing while its last
@@ -90,7 +91,6 @@ class _OptimisticTask:
     facts: Facts  # concrete and optimistic
     instances: list[_Optimistic]
     producer: dict[str, int]  # optimistic object -> index of its instance
-    assumed: list[Atom]  # test facts assumed on optimistic values
 
 
 @dataclass
@@ -194,13 +194,21 @@ class _Search:
 
     # -- optimistic planning -----------------------------------------------------------------
     def instantiate(self) -> _OptimisticTask:
-        task = _OptimisticTask(self.facts.copy(), [], {}, [])
+        task = _OptimisticTask(self.facts.copy(), [], {})
         depth: dict[str, int] = {}
         seen = set()
         # A stream is matched again only when a fact of a predicate of its domain was added since
         # its last match (else every binding is in `seen`): `added` counts facts added, `last_added`
         # is that count at the latest addition per predicate, `matched_at` the count at each match.
         added, last_added, matched_at = 0, {}, {}
+
+        def certify(atoms, binding) -> None:
+            nonlocal added
+            for atom in atoms:
+                if task.facts.add(atom.substitute(binding)):
+                    added += 1
+                    last_added[atom.pred] = added
+
         changed = True
         while changed:
             changed = False
@@ -215,9 +223,10 @@ class _Search:
                         continue
                     seen.add((decl.name, inputs))
                     level = max((depth.get(a, 0) for a in inputs), default=0)
-                    if decl.is_test:
+                    if decl.is_test:  # assumed to pass on optimistic inputs (later streams may need it)
                         if level > 0:
-                            task.assumed += [a.substitute(binding) for a in decl.certified if a.pred not in self.inverted]
+                            certify([a for a in decl.certified if a.pred not in self.inverted], binding)
+                            changed = True
                         continue
                     if level >= self.max_depth:
                         continue
@@ -234,17 +243,12 @@ class _Search:
                     for name in outputs:
                         depth[name] = level + 1
                         task.producer[name] = index
-                    for atom in decl.certified:
-                        if task.facts.add(atom.substitute(binding)):
-                            added += 1
-                            last_added[atom.pred] = added
+                    certify(decl.certified, binding)
                     changed = True
         return task
 
     def task_plan(self, task: _OptimisticTask):
         facts = task.facts  # the task's own copy
-        for atom in task.assumed:
-            facts.add(atom)
 
         def cost(action, args):
             made_by = {task.producer[a] for a in args if a in task.producer}
@@ -406,13 +410,14 @@ def _static_preconditions(domain: Domain) -> dict[str, list[Literal]]:
 
 
 def _negated_only_tests(problem: Problem) -> frozenset[str]:
-    """Predicates certified only by tests and used only negated in the domain."""
+    """Predicates certified only by tests and used only negated in the domain (a stream's domain
+    uses its predicates positively)."""
     certified_by = {}
     for decl in problem.streams:
         for atom in decl.certified:
             certified_by.setdefault(atom.pred, set()).add(decl.is_test)
     literals = [l for a in problem.domain.actions for l in a.precondition] + [l for ax in problem.domain.axioms for l in ax.body]
-    used_positive = {l.atom.pred for l in literals if l.positive}
+    used_positive = {l.atom.pred for l in literals if l.positive} | {a.pred for d in problem.streams for a in d.domain}
     return frozenset(p for p, kinds in certified_by.items() if kinds == {True} and p not in used_positive)
 
 

@@ -39,7 +39,7 @@
   ; without moving the base)
   (:stream inverse-kinematics-at-base
     :inputs (?o ?p ?g ?q)
-    :domain (and (Pose ?o ?p) (GraspBase ?o ?g ?q))
+    :domain (and (Pose ?o ?p) (GraspBase ?o ?g ?q) (InReach ?o ?p ?g ?q))
     :outputs (?t)
     :certified (and (ATraj ?t) (Kin ?o ?p ?g ?q ?t)))
 
@@ -64,6 +64,12 @@
     :domain (and (BConf ?q1) (BConf ?q2))
     :outputs (?t)
     :certified (and (BTraj ?t) (BaseMotion ?q1 ?t ?q2)))
+
+  ; the grasp at ?p within the arm's reach band from base ?q (a planar test before the IK above)
+  (:stream test-reach-at-base
+    :inputs (?o ?p ?g ?q)
+    :domain (and (Pose ?o ?p) (GraspBase ?o ?g ?q))
+    :certified (InReach ?o ?p ?g ?q))
 
   (:stream test-cfree-pose-pose
     :inputs (?o ?p ?o2 ?p2)

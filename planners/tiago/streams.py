@@ -142,8 +142,7 @@ class TiagoStreams:
     def inverse_kinematics_at_base(self, obj: str, pose: ObjPose, grasp: Grasp, base: BaseConf) -> Iterator[tuple | None]:
         T_grasp = pose.T_world_obj @ grasp.T_obj_ee
         for _ in range(self.config.at_base_calls):
-            r_min, r_max = self._reach(T_grasp)
-            if not r_min <= np.linalg.norm(T_grasp[:2, 3] - base.xy_yaw[:2]) <= r_max:
+            if not self.test_reach_at_base(obj, pose, grasp, base):
                 yield None
                 continue
             solved = self._solve(base, T_grasp, self.world.arm_ik_joints, self._random_arm())
@@ -175,6 +174,11 @@ class TiagoStreams:
                 self._time_limit(self.config.base_rrt_time_s), self._seed(), self.corner_routes,
             )
             yield None if path is None else (BaseTraj(path, q1, q2, torso),)
+
+    def test_reach_at_base(self, obj: str, pose: ObjPose, grasp: Grasp, base: BaseConf) -> bool:
+        T_grasp = pose.T_world_obj @ grasp.T_obj_ee
+        r_min, r_max = self._reach(T_grasp)
+        return bool(r_min <= np.linalg.norm(T_grasp[:2, 3] - base.xy_yaw[:2]) <= r_max)
 
     # -- collision tests ---------------------------------------------------------------------
     def test_cfree_pose_pose(self, o1: str, p1: ObjPose, o2: str, p2: ObjPose) -> bool:
@@ -437,6 +441,6 @@ def table_corner_routes(center_xy, size_xy, clearance_m: float) -> list[np.ndarr
 
 STREAM_METHODS = (
     "sample_pose", "sample_push_goal", "sample_grasp", "sample_align", "inverse_kinematics", "inverse_kinematics_at_base",
-    "inverse_reachable_kinematics", "plan_push_motion", "plan_base_motion", "test_cfree_pose_pose",
+    "inverse_reachable_kinematics", "plan_push_motion", "plan_base_motion", "test_reach_at_base", "test_cfree_pose_pose",
     "test_cfree_traj_pose",
 )

@@ -58,6 +58,7 @@ def fake_stream_fns(**overrides):
         "inverse-reachable-kinematics": _repeat(lambda o, p1, p2, a: (f"q{next(counter)}", "align-traj")),
         "plan-push-motion": _repeat(lambda *args: ("push-traj",)),
         "plan-base-motion": _repeat(lambda q1, q2: ("base-traj",)),
+        "test-reach-at-base": lambda *args: True,
         "test-cfree-pose-pose": lambda *args: True,
         "test-cfree-traj-pose": lambda *args: True,
     }

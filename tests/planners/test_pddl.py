@@ -25,7 +25,7 @@ def test_every_stream_has_a_function_and_certifies_declared_predicates():
 
 def test_tests_are_streams_without_outputs():
     tests = {s.name for s in load_streams() if s.is_test}
-    assert tests == {"test-cfree-pose-pose", "test-cfree-traj-pose"}
+    assert tests == {"test-reach-at-base", "test-cfree-pose-pose", "test-cfree-traj-pose"}
 
 
 @pytest.mark.parametrize("text, message", [

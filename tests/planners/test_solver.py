@@ -134,6 +134,21 @@ def test_an_action_pays_for_the_instances_that_made_its_arguments_only():
     assert result.cost == actions + sum(len(used) for used in made_by)
 
 
+def test_a_test_in_a_streams_domain_gates_it_on_concrete_inputs_and_passes_on_optimistic_ones():
+    # the reach test refuses base qb for the block's start pose: no fixed-base IK is offered there,
+    # while from qa, and from qb for a region pose not yet sampled, it is
+    problem = fake_problem(2, **{"test-reach-at-base": lambda o, p, g, q: q != "qb"})
+    search = _Search(problem, time.perf_counter() + 20, DEFAULT_MAX_DEPTH, DEFAULT_DORMANT_AFTER, SolveStats())
+    for atom in [("grasp", ("obj_1", "g1")), ("graspbase", ("obj_1", "g1", "qa")), ("graspbase", ("obj_1", "g1", "qb"))]:
+        search.facts.add(Atom(*atom))
+    search.values.update(g1="g1", qa="qa", qb="qb")
+    search.evaluate_tests()
+    task = search.instantiate()
+    at_base = {i.inputs for i in task.instances if i.decl.name == "inverse-kinematics-at-base"}
+    assert ("obj_1", "pinit1", "g1", "qa") in at_base and ("obj_1", "pinit1", "g1", "qb") not in at_base
+    assert any(p in task.producer and q == "qb" for _, p, _, q in at_base)
+
+
 def test_unsolvable_problem_ends_within_budget():
     def never(o, p, r):
         while True:
