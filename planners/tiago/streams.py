@@ -141,8 +141,9 @@ class TiagoStreams:
 
     def inverse_kinematics_at_base(self, obj: str, pose: ObjPose, grasp: Grasp, base: BaseConf) -> Iterator[tuple | None]:
         T_grasp = pose.T_world_obj @ grasp.T_obj_ee
+        in_reach = self._in_reach(T_grasp, base)  # the same each call: checked once
         for _ in range(self.config.at_base_calls):
-            if not self.test_reach_at_base(obj, pose, grasp, base):
+            if not in_reach:
                 yield None
                 continue
             solved = self._solve(base, T_grasp, self.world.arm_ik_joints, self._random_arm())
@@ -176,9 +177,7 @@ class TiagoStreams:
             yield None if path is None else (BaseTraj(path, q1, q2, torso),)
 
     def test_reach_at_base(self, obj: str, pose: ObjPose, grasp: Grasp, base: BaseConf) -> bool:
-        T_grasp = pose.T_world_obj @ grasp.T_obj_ee
-        r_min, r_max = self._reach(T_grasp)
-        return bool(r_min <= np.linalg.norm(T_grasp[:2, 3] - base.xy_yaw[:2]) <= r_max)
+        return self._in_reach(pose.T_world_obj @ grasp.T_obj_ee, base)
 
     # -- collision tests ---------------------------------------------------------------------
     def test_cfree_pose_pose(self, o1: str, p1: ObjPose, o2: str, p2: ObjPose) -> bool:
@@ -266,6 +265,11 @@ class TiagoStreams:
         """Horizontal reach band [m] of the ee from the base centre for this gripper orientation."""
         pointing_down = T_world_ee[2, 2] < -0.5
         return self.config.reach_down_m if pointing_down else self.config.reach_side_m
+
+    def _in_reach(self, T_world_ee: np.ndarray, base: BaseConf) -> bool:
+        """Whether the ee target is within the reach band of `base`'s centre (in the plane)."""
+        r_min, r_max = self._reach(T_world_ee)
+        return bool(r_min <= np.linalg.norm(T_world_ee[:2, 3] - base.xy_yaw[:2]) <= r_max)
 
     def _rest(self, obj: str) -> np.ndarray:
         return self.rests.get(obj, np.eye(3))
