@@ -12,6 +12,11 @@ from planners.solver import DEFAULT_DORMANT_AFTER, DEFAULT_MAX_DEPTH, _Search, s
 from tests.planners.conftest import fake_problem
 
 
+def _search(problem: Problem) -> _Search:
+    """The solver's state before its first round (20 s budget), to look inside one round."""
+    return _Search(problem, time.perf_counter() + 20, DEFAULT_MAX_DEPTH, DEFAULT_DORMANT_AFTER, SolveStats())
+
+
 def test_one_pushed_block_is_move_align_push():
     plan = solve(fake_problem(1), budget_s=20)
     assert plan.solved and plan.skills == ["move_base", "align", "push"]
@@ -123,7 +128,7 @@ def test_an_action_pays_for_the_instances_that_made_its_arguments_only():
     # each); the base motion's trajectory is built on the base, which is built on the push goal,
     # but the motion pays only for the trajectory's instance and the base's
     problem = fake_problem(1)
-    search = _Search(problem, time.perf_counter() + 20, DEFAULT_MAX_DEPTH, DEFAULT_DORMANT_AFTER, SolveStats())
+    search = _search(problem)
     search.evaluate_tests()
     task = search.instantiate()
     result = search.task_plan(task)
@@ -138,7 +143,7 @@ def test_a_test_in_a_streams_domain_gates_it_on_concrete_inputs_and_passes_on_op
     # the reach test refuses base qb for the block's start pose: no fixed-base IK is offered there,
     # while from qa, and from qb for a region pose not yet sampled, it is
     problem = fake_problem(2, **{"test-reach-at-base": lambda o, p, g, q: q != "qb"})
-    search = _Search(problem, time.perf_counter() + 20, DEFAULT_MAX_DEPTH, DEFAULT_DORMANT_AFTER, SolveStats())
+    search = _search(problem)
     for atom in [("grasp", ("obj_1", "g1")), ("graspbase", ("obj_1", "g1", "qa")), ("graspbase", ("obj_1", "g1", "qb"))]:
         search.facts.add(Atom(*atom))
     search.values.update(g1="g1", qa="qa", qb="qb")
