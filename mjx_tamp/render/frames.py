@@ -88,7 +88,11 @@ def _check_gl_backend() -> None:
     wanted = os.environ.get("MUJOCO_GL")
     if wanted is None and sys.platform.startswith("linux") and not os.environ.get("DISPLAY"):
         raise MjxTampError(f"cannot start the offscreen renderer: {INSTALL_HINT}")
-    used = mujoco.GLContext.__module__.rsplit(".", 1)[-1]
+    gl_context = getattr(mujoco, "GLContext", None)
+    if gl_context is None:  # MUJOCO_GL=disable: mujoco was imported without any GL backend
+        raise MjxTampError(f"cannot start the offscreen renderer: mujoco was imported with rendering off "
+                           f"(MUJOCO_GL={wanted!r}); set MUJOCO_GL to egl or osmesa, or leave it unset")
+    used = gl_context.__module__.rsplit(".", 1)[-1]
     if wanted in ("egl", "osmesa") and used != wanted:
         raise MjxTampError(f"mujoco was imported before mjx_tamp chose the headless GL backend {wanted!r}, so "
                            f"it uses {used!r}: import mjx_tamp before mujoco, or set MUJOCO_GL={wanted} beforehand")

@@ -4,6 +4,7 @@ import mujoco
 import numpy as np
 import pytest
 
+from mjx_tamp.errors import MjxTampError
 from mjx_tamp.render.frames import FrameRenderer, Marker
 from mjx_tamp.render.snapshot import render_frame, write_png
 from models import SceneConfig, build_scene
@@ -68,3 +69,12 @@ def test_frame_larger_than_the_default_buffer_and_png(tmp_path, scene_state):
 
     path = write_png(image[::10, ::10], tmp_path / "f.png")
     assert Image.open(path).size == (70, 50)
+
+
+def test_rendering_switched_off_is_a_clear_error(scene_state, monkeypatch):
+    # MUJOCO_GL=disable: mujoco then has no GLContext at all
+    _, model, _ = scene_state
+    monkeypatch.setenv("MUJOCO_GL", "disable")
+    monkeypatch.delattr(mujoco, "GLContext", raising=False)
+    with pytest.raises(MjxTampError, match="MUJOCO_GL='disable'"):
+        FrameRenderer(model, "overview", H, W)
