@@ -141,6 +141,7 @@ class TiagoStreams:
 
     def inverse_kinematics_at_base(self, obj: str, pose: ObjPose, grasp: Grasp, base: BaseConf) -> Iterator[tuple | None]:
         T_grasp = pose.T_world_obj @ grasp.T_obj_ee
+        # test-reach-at-base gates this stream, but was only assumed for a pose sampled since the plan
         in_reach = self._in_reach(T_grasp, base)  # the same each call: checked once
         for _ in range(self.config.at_base_calls):
             if not in_reach:
