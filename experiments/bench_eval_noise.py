@@ -11,6 +11,8 @@ from). Against it, for the scripted push and, with `--run`, every seed of one ch
   and closed-loop contact amplifies it (BENCHMARKS.md, "Evaluation noise"). Each chunk size compiles
   its own program (tens of seconds on a CPU).
 Each variant gets its success rate and the number of episodes whose verdict differs from the reference.
+`--solver-iterations N` runs every variant with N Newton iterations per physics step instead of the
+model's 4, which leave the contact solve unconverged (BENCHMARKS.md, "The noise floor of a push rate").
 A learned policy's episode (seed i, instance j) uses the key split(fold_in(PRNGKey(seed), epoch),
 (seeds, N))[i, j] on every variant, as `mjx-tamp evaluate` does.
 """
@@ -99,13 +101,19 @@ def main(argv=None) -> None:
     parser.add_argument("--offsets", type=int, default=5, help="MuJoCo C draws of moved block starts")
     parser.add_argument("--offset-mm", type=float, default=0.5, help="sd of each block start's move in x and y [mm]")
     parser.add_argument("--horizon", type=int, default=HORIZON)
+    parser.add_argument("--solver-iterations", type=int,
+                        help="Newton iterations per physics step on both backends (default: the model's, 4)")
     parser.add_argument("--out", required=True)
     args = parser.parse_args(argv)
     if (args.run is None) != (args.epoch is None):
         raise MjxTampError("pass --run and --epoch together (a run's checkpoint), or neither (the scripted push only)")
-    if any(c < 1 for c in args.chunks) or args.offsets < 0 or args.offset_mm < 0 or args.horizon < 1:
-        raise MjxTampError("--chunks must be >= 1, --offsets and --offset-mm >= 0, --horizon >= 1")
+    if any(c < 1 for c in args.chunks) or args.offsets < 0 or args.offset_mm < 0 or args.horizon < 1 \
+            or (args.solver_iterations is not None and args.solver_iterations < 1):
+        raise MjxTampError("--chunks, --horizon and --solver-iterations must be >= 1; --offsets and --offset-mm >= 0")
     instances = load_instances(args.instances)
+    if args.solver_iterations is not None:
+        scene_config = dataclasses.replace(instances.scene_config, solver_iterations=args.solver_iterations)
+        instances = dataclasses.replace(instances, scene_config=scene_config)
     common = dict(instances=instances, horizon=args.horizon, chunks=args.chunks, offsets=args.offsets,
                   offset_m=args.offset_mm / 1000)
     results = [noise(scripted_policy(), scripted_params(instances), key=jax.random.PRNGKey(0), **common)]
@@ -117,6 +125,7 @@ def main(argv=None) -> None:
         results.append(noise(learned_policy(restored.learner), restored.policy_params(), key=key, **common)
                        | {"epoch": args.epoch})
     record = {"instances": str(args.instances), "instances_source": instances.source, "run": args.run,
+              "solver_iterations": instances.scene().model().opt.iterations,
               "device": jax.devices()[0].device_kind, "results": results}
     Path(args.out).parent.mkdir(parents=True, exist_ok=True)
     Path(args.out).write_text(json.dumps(record, indent=1))

@@ -45,6 +45,7 @@ class SceneConfig:
     friction_block_table: float = 0.5
     friction_block_gripper: float = 0.5
     friction_block_block: float = 0.5
+    solver_iterations: int | None = None  # Newton iterations per physics step; None keeps the model's (4)
 
     def to_json(self) -> str:
         return json.dumps(dataclasses.asdict(self))
@@ -180,10 +181,14 @@ def _validate(config: SceneConfig) -> None:
         raise SceneError(f"init_xy_m has {len(config.init_xy_m)} positions for {config.n_objects} objects")
     if any(config.region_size_xy_m[k] > config.table_size_xy_m[k] for k in range(2)):
         raise SceneError("the goal region is larger than the table")
+    if config.solver_iterations is not None and config.solver_iterations < 1:
+        raise SceneError(f"solver_iterations must be >= 1 (or None for the model's), got {config.solver_iterations}")
 
 
 def _make_spec(config: SceneConfig, table: TableSpec, region: RegionSpec, objects) -> mujoco.MjSpec:
     spec = mujoco.MjSpec.from_file(str(ROBOT_XML))
+    if config.solver_iterations is not None:
+        spec.option.iterations = config.solver_iterations
     home = _robot_home(spec)
     for key in list(spec.keys):
         spec.delete(key)

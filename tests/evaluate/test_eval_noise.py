@@ -20,9 +20,15 @@ def test_offsets_move_only_the_pushed_blocks_start_in_x_and_y(known_instances):
     np.testing.assert_array_equal(offset_blocks(known_instances, 0.0, seed=3).qpos, known_instances.qpos)
 
 
-def test_run_and_epoch_go_together(tmp_path, instance_file):
-    with pytest.raises(MjxTampError, match="--run and --epoch together"):
-        main(["--instances", str(instance_file), "--run", str(tmp_path), "--out", str(tmp_path / "n.json")])
+@pytest.mark.parametrize("args, message", [
+    (["--run", "RUN"], "--run and --epoch together"),
+    (["--solver-iterations", "0"], "--solver-iterations must be >= 1"),
+    (["--chunks", "0"], "--chunks"),
+])
+def test_bad_arguments_are_clear_errors(tmp_path, instance_file, args, message):
+    with pytest.raises(MjxTampError, match=message):
+        main(["--instances", str(instance_file), "--out", str(tmp_path / "n.json"), *args])
+    assert not (tmp_path / "n.json").exists()
 
 
 @pytest.mark.slow

@@ -65,11 +65,18 @@ def test_placements_are_seeded_separated_and_goals_in_region():
         (SceneConfig(n_objects=2, init_xy_m=((0.3, 0.3), (0.32, 0.3))), "apart"),
         (SceneConfig(n_objects=1, init_xy_m=((3.0, 0.0),)), "not on the table"),
         (SceneConfig(n_objects=5, region_size_xy_m=(0.1, 0.1)), "goal region"),
+        (SceneConfig(solver_iterations=0), "solver_iterations"),
     ],
 )
 def test_impossible_requests_raise_clear_errors(config, message):
     with pytest.raises(SceneError, match=message):
         build_scene(config)
+
+
+def test_solver_iterations_override_the_models_and_change_nothing_else():
+    default, more = build_scene(SceneConfig()).model(), build_scene(SceneConfig(solver_iterations=20)).model()
+    assert (default.opt.iterations, more.opt.iterations) == (4, 20)
+    assert more.opt.ls_iterations == default.opt.ls_iterations and more.nq == default.nq
 
 
 def test_the_table_supports_blocks_above_its_top_and_inside_its_footprint():
