@@ -2,6 +2,7 @@
 
     python -m experiments.bench_physics                 # GPU sizes: batch 1k, 4k, 16k
     python -m experiments.bench_physics --tiny          # CPU smoke run: batch 2
+    python -m experiments.bench_physics --solver-iterations 4 8 20   # the same sizes at each count
 
 Every env starts from the reference push start (gripper beside the block) with a per-env random
 perturbation of the push action, so contacts are active throughout. A control step is 10 physics
@@ -11,6 +12,7 @@ steps; figures count physics steps. Prints a Markdown table and writes JSON with
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import json
 import platform
 import time
@@ -22,6 +24,7 @@ import numpy as np
 from models import SceneConfig, build_scene
 from mjx_tamp.env.mjx_env import MjxPushEnv
 from mjx_tamp.env.reference import push_actions, reference_instance
+from mjx_tamp.xla import configure_cpu
 
 SCENE = SceneConfig(n_objects=1, init_xy_m=((-0.3, 0.05),), random_yaw=False)
 
@@ -84,26 +87,34 @@ def main(argv=None) -> None:
     parser.add_argument("--tiny", action="store_true", help="CPU smoke size")
     parser.add_argument("--batches", type=int, nargs="*", default=[1024, 4096, 16384])
     parser.add_argument("--control-steps", type=int, default=20)
+    parser.add_argument("--solver-iterations", type=int, nargs="*", default=[None],
+                        help="Newton iterations per physics step, one measurement each (default: the model's)")
     parser.add_argument("--out", help="write the records as JSON here")
     args = parser.parse_args(argv)
     batches, n_ctrl = ([2], 2) if args.tiny else (args.batches, args.control_steps)
+    if any(n is not None and n < 1 for n in args.solver_iterations):
+        parser.error(f"--solver-iterations takes counts >= 1, got {args.solver_iterations}")
+    configure_cpu()  # before any computation (mjx_tamp.xla)
 
-    scene = build_scene(SCENE)
-    instance = reference_instance(scene)
-    actions = push_actions(scene, instance, n_ctrl, speed_m_per_step=0.003)
-    records = [bench_mujoco_c(scene, instance, push_actions(scene, instance, 100, speed_m_per_step=0.003))]
-    env = MjxPushEnv(scene)
-    for batch in batches:
-        records.append(bench_mjx(env, instance, actions, batch))
-        print(json.dumps(records[-1]), flush=True)
+    records = []
+    for iterations in args.solver_iterations:
+        scene = build_scene(dataclasses.replace(SCENE, solver_iterations=iterations))
+        instance = reference_instance(scene)
+        actions = push_actions(scene, instance, n_ctrl, speed_m_per_step=0.003)
+        tag = {"solver_iterations": int(scene.model().opt.iterations)}
+        records.append(bench_mujoco_c(scene, instance, push_actions(scene, instance, 100, speed_m_per_step=0.003)) | tag)
+        env = MjxPushEnv(scene)
+        for batch in batches:
+            records.append(bench_mjx(env, instance, actions, batch) | tag)
+            print(json.dumps(records[-1]), flush=True)
 
     device = jax.devices()[0].device_kind if jax.default_backend() == "gpu" else platform.processor() or "cpu"
     print(f"\ndevice: {device}; model: nq={scene.model().nq} nv={scene.model().nv} pairs={scene.model().npair}; "
           f"{n_ctrl} control steps x 10 physics steps per rollout")
-    print("| backend | batch | physics steps/s | compile s | peak GPU GiB |")
-    print("|---|---|---|---|---|")
+    print("| backend | solver iterations | batch | physics steps/s | compile s | peak GPU GiB |")
+    print("|---|---|---|---|---|---|")
     for r in records:
-        print(f"| {r['backend']} | {r['batch']} | {r['physics_steps_per_s']:,.0f} | {r.get('compile_s', float('nan')):.1f} "
+        print(f"| {r['backend']} | {r['solver_iterations']} | {r['batch']} | {r['physics_steps_per_s']:,.0f} | {r.get('compile_s', float('nan')):.1f} "
               f"| {r.get('peak_gpu_memory_gib', float('nan')):.2f} |")
     if args.out:
         with open(args.out, "w") as f:
