@@ -12,7 +12,7 @@ from). Against it, for the scripted push and, with `--run`, every seed of one ch
   its own program (tens of seconds on a CPU).
 Each variant gets its success rate and the number of episodes whose verdict differs from the reference.
 `--solver-iterations N` runs every variant with N Newton iterations per physics step instead of the
-model's 4, which leave the contact solve unconverged (BENCHMARKS.md, "The noise floor of a push rate").
+model's 10 (with 4, the contact solve stopped short: BENCHMARKS.md, "The noise floor of a push rate").
 A learned policy's episode (seed i, instance j) uses the key split(fold_in(PRNGKey(seed), epoch),
 (seeds, N))[i, j] on every variant, as `mjx-tamp evaluate` does.
 """
@@ -102,7 +102,7 @@ def main(argv=None) -> None:
     parser.add_argument("--offset-mm", type=float, default=0.5, help="sd of each block start's move in x and y [mm]")
     parser.add_argument("--horizon", type=int, default=HORIZON)
     parser.add_argument("--solver-iterations", type=int,
-                        help="Newton iterations per physics step on both backends (default: the model's, 4)")
+                        help="Newton iterations per physics step on both backends (default: the model's, 10)")
     parser.add_argument("--out", required=True)
     args = parser.parse_args(argv)
     if (args.run is None) != (args.epoch is None):

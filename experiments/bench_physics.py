@@ -19,6 +19,7 @@ import time
 
 import jax
 import jax.numpy as jnp
+import mujoco
 import numpy as np
 
 from models import SceneConfig, build_scene
@@ -40,6 +41,31 @@ def bench_mujoco_c(scene, instance, actions) -> dict:
     seconds = time.perf_counter() - start
     steps = len(actions) * env.layout.n_substeps
     return {"backend": "mujoco-c", "batch": 1, "physics_steps_per_s": steps / seconds, "seconds": seconds}
+
+
+def solver_iterations_used(scene, instance, actions, rollouts: int = 20, seed: int = 0) -> dict:
+    """Newton iterations MuJoCo C takes per physics step to reach the model's tolerance, over `rollouts`
+    pushes (the first as given, the rest with N(0, 0.2) action noise), stepped one physics step at a time
+    with the iteration cap raised to 100."""
+    from mjx_tamp.env import PushEnv, task
+
+    scene = build_scene(dataclasses.replace(scene.config, solver_iterations=100))
+    rng = np.random.default_rng(seed)
+    used = []
+    for i in range(rollouts):
+        env = PushEnv(scene)
+        env.reset(instance)
+        lay, m, d = env.layout, env.model, env.data
+        noisy = np.clip(actions + (0.2 * rng.standard_normal(actions.shape) if i else 0.0), -1.0, 1.0)
+        for a in noisy:
+            d.ctrl[lay.ctrl_arm] = task.arm_targets(np, d.ctrl[lay.ctrl_arm], a, lay.ctrl_arm_low, lay.ctrl_arm_high)
+            for _ in range(lay.n_substeps):
+                mujoco.mj_step(m, d)
+                used.append(int(d.solver_niter[0]))
+    used = np.asarray(used)
+    return {"physics_steps": len(used), "tolerance": float(m.opt.tolerance), "max": int(used.max()),
+            "percentiles_50_90_99_99.9": np.percentile(used, [50, 90, 99, 99.9]).tolist(),
+            "fraction_over": {n: float((used > n).mean()) for n in (4, 8, 10)}}
 
 
 def bench_mjx(env: MjxPushEnv, instance, actions, batch: int, seed: int = 0) -> dict:
@@ -96,6 +122,12 @@ def main(argv=None) -> None:
         parser.error(f"--solver-iterations takes counts >= 1, got {args.solver_iterations}")
     configure_cpu()  # before any computation (mjx_tamp.xla)
 
+    base_scene = build_scene(SCENE)
+    base_instance = reference_instance(base_scene)
+    used = solver_iterations_used(base_scene, base_instance,
+                                  push_actions(base_scene, base_instance, 100, speed_m_per_step=0.003),
+                                  rollouts=2 if args.tiny else 20)
+    print("MuJoCo C, Newton iterations to converge:", json.dumps(used), flush=True)
     records = []
     for iterations in args.solver_iterations:
         scene = build_scene(dataclasses.replace(SCENE, solver_iterations=iterations))
@@ -118,7 +150,7 @@ def main(argv=None) -> None:
               f"| {r.get('peak_gpu_memory_gib', float('nan')):.2f} |")
     if args.out:
         with open(args.out, "w") as f:
-            json.dump({"device": device, "records": records}, f, indent=1)
+            json.dump({"device": device, "mujoco_c_iterations_used": used, "records": records}, f, indent=1)
 
 
 if __name__ == "__main__":

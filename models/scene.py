@@ -45,7 +45,7 @@ class SceneConfig:
     friction_block_table: float = 0.5
     friction_block_gripper: float = 0.5
     friction_block_block: float = 0.5
-    solver_iterations: int | None = None  # Newton iterations per physics step; None keeps the model's (4)
+    solver_iterations: int | None = None  # Newton iterations per physics step; None keeps the model's (10)
 
     def to_json(self) -> str:
         return json.dumps(dataclasses.asdict(self))

@@ -14,10 +14,15 @@
   arm and fingers have position servos (kp after the TIAGo position controllers) and gravity
   compensation, as the real robot's controllers provide. Arm joints carry armature 0.1 kg m^2
   (reflected motor inertia).
+
+  Solver: Newton, at most 10 iterations per physics step. On push rollouts MuJoCo C needs up to 9 to
+  reach its tolerance of 1e-8 (99 % of steps need 7 or fewer). With 4 the contact solve stopped short,
+  and push verdicts moved with MJX's batch shape (experiments/BENCHMARKS.md, "The noise floor of a
+  push rate").
 -->
 <mujoco model="tiago_mjx_tamp">
   <compiler angle="radian" autolimits="true"/>
-  <option timestep="0.005" integrator="implicitfast" solver="Newton" iterations="4" ls_iterations="8"
+  <option timestep="0.005" integrator="implicitfast" solver="Newton" iterations="10" ls_iterations="8"
           cone="pyramidal" jacobian="dense">
     <flag eulerdamp="disable"/>
   </option>

@@ -75,7 +75,7 @@ def test_impossible_requests_raise_clear_errors(config, message):
 
 def test_solver_iterations_override_the_models_and_change_nothing_else():
     default, more = build_scene(SceneConfig()).model(), build_scene(SceneConfig(solver_iterations=20)).model()
-    assert (default.opt.iterations, more.opt.iterations) == (4, 20)
+    assert (default.opt.iterations, more.opt.iterations) == (10, 20)
     assert more.opt.ls_iterations == default.opt.ls_iterations and more.nq == default.nq
 
 
