@@ -18,12 +18,21 @@ EXPERIMENTS = {"exp1": exp1.run, "exp2": exp2.run, "exp3": exp3.run}
 
 
 def run_experiments(names: list[str], scale: str, out: str | Path, progress: bool = True,
-                    overrides: dict[str, str] | None = None, runs: list[str] | None = None) -> dict:
+                    overrides: dict[str, str] | None = None, runs: list[str] | None = None,
+                    follow: list[str] | None = None, follow_group: int = 8) -> dict:
     """Results of each experiment in `names` ("all" = every one) and the report's path; `overrides`
     replace fields of the scale (experiments.scales.with_overrides); `runs`: the configurations this
-    call may train (None: all; see experiments.stages)."""
+    call may train (None: all; see experiments.stages). `follow`: first evaluate these configurations'
+    checkpoints as other calls train them (Workspace.follow, `follow_group` per program call); such a
+    call trains nothing."""
+    from mjx_tamp.errors import MjxTampError
+
+    if follow is not None and runs is not None:
+        raise MjxTampError("a call that follows other calls' training trains nothing: leave out --runs")
     names = list(EXPERIMENTS) if "all" in names else names
-    ws = Workspace(out, with_overrides(SCALES[scale], overrides or {}), progress, runs)
+    ws = Workspace(out, with_overrides(SCALES[scale], overrides or {}), progress, [] if follow is not None else runs)
+    if follow is not None:
+        ws.follow(follow, follow_group)
     results = {name: EXPERIMENTS[name](ws) for name in names}
     return {"results": results, "report": str(write_report(ws.root)), "out": str(ws.root)}
 
@@ -35,9 +44,11 @@ def main(argv=None) -> None:
     parser.add_argument("--out", required=True)
     parser.add_argument("--set", action="append", default=[], metavar="FIELD=JSON", help="override a scale field")
     parser.add_argument("--runs", type=parse_runs, help="configurations this call may train, e.g. ORL100,TQC or none")
+    parser.add_argument("--follow", type=parse_runs, help="evaluate these configurations as other calls train them")
+    parser.add_argument("--follow-group", type=int, default=8, help="checkpoints per evaluation call while following")
     args = parser.parse_args(argv)
     print(run_experiments(args.experiments, args.scale, args.out, overrides=parse_sets(args.set),
-                          runs=args.runs)["report"])
+                          runs=args.runs, follow=args.follow, follow_group=args.follow_group)["report"])
 
 
 def parse_runs(text: str) -> list[str]:

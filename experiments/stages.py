@@ -46,10 +46,15 @@ def config_name(algo: str, n_demos: int) -> str:
     return f"{dict(LEARNERS)[algo]}{size_label(n_demos)}"
 
 
+def offline_configs(scale: Scale) -> dict[str, tuple[str, int]]:
+    """name → (algo, demos) of every offline configuration of the scale's experiments."""
+    sizes = sorted({*scale.demo_sizes, scale.exp3_demos})
+    return {config_name(algo, n): (algo, n) for algo, _ in LEARNERS for n in sizes}
+
+
 def config_names(scale: Scale) -> list[str]:
     """Every trained configuration of the scale's experiments."""
-    sizes = sorted({*scale.demo_sizes, scale.exp3_demos})
-    return [config_name(algo, n) for algo, _ in LEARNERS for n in sizes] + [TQC]
+    return [*offline_configs(scale), TQC]
 
 
 class Workspace:
@@ -241,17 +246,53 @@ class Workspace:
             idx = [have.index(e) for e in epochs]
             return Evaluation(str(f["policy"]), list(epochs), **{k: f[k][idx] for k in RESULT_FIELDS})
 
+    def follow(self, names: Collection[str], group: int, poll_s: float = 10.0, wait=time.sleep) -> dict:
+        """Evaluate on the 1-object instances the checkpoints of the offline configurations `names` while
+        other processes train them in this folder, `group` checkpoints per program call, until each run's
+        last checkpoint is evaluated; `wait(poll_s)` between looks. Returns name → its evaluation."""
+        from mjx_tamp.evaluate.run import checkpoint_epochs
+
+        offline = offline_configs(self.scale)
+        if unknown := set(names) - set(offline):
+            raise MjxTampError(f"cannot follow {', '.join(sorted(unknown))}: --follow takes offline configurations "
+                               f"of scale {self.scale.name!r}: {', '.join(offline)}")
+        if group < 1:
+            raise MjxTampError(f"checkpoints per evaluation call must be at least 1, got {group}")
+        instances = self.instances(1)
+        pending = {name: self._run_dir(*offline[name]) for name in names}
+        while pending:
+            evaluated = False
+            for name, run_dir in list(pending.items()):
+                finished = _finished(run_dir, self.scale.epochs)
+                saved = checkpoint_epochs(run_dir) if (run_dir / "checkpoints").is_dir() else []
+                stored = self._cached(_eval_name(run_dir, instances))
+                missing = [e for e in saved if stored is None or e not in stored.epochs]
+                if finished and not missing:
+                    del pending[name]
+                elif len(missing) >= group or (finished and missing):
+                    self.evaluation(run_dir, instances, missing if finished else missing[:group])
+                    evaluated = True
+            if pending and not evaluated:
+                wait(poll_s)
+        return {name: self._cached(_eval_name(self._run_dir(*offline[name]), instances)) for name in names}
+
     def _store_part(self, name: str, part) -> None:
-        """Store `part` merged with what eval/<name> holds already."""
-        stored = self._cached(name)
-        self._store(name, part if stored is None else stored.merged(part))
+        """Store `part` merged with what eval/<name> holds already (under a lock: a follower and the
+        trainer may store parts of one evaluation at once)."""
+        import fcntl
+
+        (self.root / "eval").mkdir(exist_ok=True)
+        with open(self.root / "eval" / ".lock", "w") as lock:
+            fcntl.flock(lock, fcntl.LOCK_EX)
+            stored = self._cached(name)
+            self._store(name, part if stored is None else stored.merged(part))
 
     def _store(self, name: str, evaluation):
         from mjx_tamp.evaluate.results import RESULT_FIELDS
 
         out = self.root / "eval"
         evaluation.write(out / name)
-        tmp = out / f"{name}.tmp.npz"
+        tmp = out / f"{name}.{os.getpid()}.tmp.npz"
         np.savez(tmp, policy=evaluation.policy, epochs=np.asarray(evaluation.epochs),
                  **{k: getattr(evaluation, k) for k in RESULT_FIELDS})
         os.replace(tmp, out / f"{name}.npz")

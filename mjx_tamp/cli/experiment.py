@@ -6,6 +6,10 @@ an interrupted sweep continues where it stopped. Writes per-experiment CSV/PNG/J
 `--runs` splits a sweep over calls or machines: each call trains only the named configurations, and
 every other one enters the results as far as DIR holds it (its finished run, or its evaluations in
 DIR/eval/, which may come from another machine without the checkpoints); `--runs none` only assembles.
+
+`--follow` overlaps evaluation with training on one machine: while one call trains (`--runs ORL1k`),
+another (`--follow ORL1k`) evaluates each new group of checkpoints on the 1-object instances, then
+assembles; the training call finds them evaluated. Stopped, either call resumes.
 """
 
 from __future__ import annotations
@@ -28,6 +32,11 @@ def register(subparsers) -> None:
     p.add_argument("--runs", metavar="NAMES",
                    help="the configurations this call may train, comma-separated (IL100, ORL1k, ..., TQC), or none; "
                         "default: all")
+    p.add_argument("--follow", metavar="NAMES",
+                   help="evaluate these offline configurations' checkpoints (IL1k, ORL1k, ...) as other calls train "
+                        "them in DIR, then assemble; trains nothing")
+    p.add_argument("--follow-group", type=int, default=8, metavar="G",
+                   help="checkpoints per evaluation call while following (default 8)")
     p.add_argument("--no-progress", action="store_true", help="hide progress bars")
     add_json_flag(p)
     p.set_defaults(func=run)
@@ -37,7 +46,9 @@ def run(args) -> int:
     from experiments.run import parse_runs, parse_sets, run_experiments
 
     outcome = run_experiments(args.experiments, args.scale, args.out, progress=not (args.no_progress or args.json),
-                              overrides=parse_sets(args.set), runs=None if args.runs is None else parse_runs(args.runs))
+                              overrides=parse_sets(args.set), runs=None if args.runs is None else parse_runs(args.runs),
+                              follow=None if args.follow is None else parse_runs(args.follow),
+                              follow_group=args.follow_group)
     emit(args, outcome, f"experiments {', '.join(outcome['results'])} at scale {args.scale} → {outcome['out']}\n"
                         f"report: {outcome['report']}")
     return 0

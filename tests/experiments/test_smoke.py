@@ -120,6 +120,49 @@ def test_a_killed_evaluation_keeps_its_finished_calls_and_resumes_with_the_rest(
     np.testing.assert_array_equal(resumed.final_distance_m[0], kept.final_distance_m[0])  # kept through the merge
 
 
+def test_a_follower_evaluates_each_checkpoint_as_training_writes_it(smoke, tmp_path, monkeypatch):
+    import experiments.stages as stages
+    import mjx_tamp.evaluate.run as run
+
+    out, s = smoke
+    copy = tmp_path / "training"
+    shutil.copytree(out, copy)
+    name = f"bcq_{s.demo_sizes[0]}"
+    (copy / "eval" / f"{name}__eval_1obj.npz").unlink()
+    checkpoints, unwritten = copy / "runs" / name / "checkpoints", tmp_path / "unwritten"
+    epochs = sorted(int(p.name) for p in checkpoints.iterdir() if p.name.isdigit())
+    unwritten.mkdir()
+    for e in epochs:  # training has not started
+        (checkpoints / str(e)).rename(unwritten / str(e))
+
+    def train_until_next_checkpoint(poll_s):
+        e = next(e for e in epochs if not (checkpoints / str(e)).exists())
+        (unwritten / str(e)).rename(checkpoints / str(e))
+
+    asked, evaluate = [], run.evaluate_run
+
+    def recorded(*args, epochs, **kwargs):
+        asked.append(list(epochs))
+        return evaluate(*args, epochs=epochs, **kwargs)
+
+    monkeypatch.setattr(run, "evaluate_run", recorded)
+    ws = stages.Workspace(copy, s, progress=False, runs=[])
+    followed = ws.follow([f"ORL{s.demo_sizes[0]}"], group=1, wait=train_until_next_checkpoint)
+    assert asked == [[e] for e in epochs]  # each checkpoint once, as soon as it was written
+    evaluation = followed[f"ORL{s.demo_sizes[0]}"]
+    assert evaluation.epochs == epochs and evaluation.success.shape == (len(epochs), s.seeds, s.instances)
+    assert ws.evaluation(copy / "runs" / name, copy / "instances" / "eval_1obj.npz").epochs == epochs
+    assert len(asked) == len(epochs)  # the training call finds them evaluated
+
+
+def test_following_refuses_what_it_cannot_follow(smoke, capsys):
+    out, _ = smoke
+    assert main(["experiment", "exp1", "--scale", "smoke", "--follow", "TQC", "--out", str(out)]) == 2
+    assert "cannot follow TQC" in capsys.readouterr().err
+    assert main(["experiment", "exp1", "--scale", "smoke", "--follow", "IL6", "--runs", "IL6", "--out", str(out)]) == 2
+    assert "leave out --runs" in capsys.readouterr().err
+
+
 def test_results_assemble_from_evaluations_without_checkpoints(smoke, tmp_path):
     out, s = smoke
     copy = tmp_path / "brought_back"
