@@ -259,12 +259,13 @@ class Workspace:
         if group < 1:
             raise MjxTampError(f"checkpoints per evaluation call must be at least 1, got {group}")
         instances = self.instances(1)
-        pending = {name: self._run_dir(*offline[name]) for name in names}
+        run_dirs = {name: self._run_dir(*offline[name]) for name in names}
+        pending = dict(run_dirs)
         while pending:
             evaluated = False
             for name, run_dir in list(pending.items()):
-                finished = _finished(run_dir, self.scale.epochs)
                 saved = checkpoint_epochs(run_dir) if (run_dir / "checkpoints").is_dir() else []
+                finished = self.scale.epochs in saved  # from the same listing: one look per run and round
                 stored = self._cached(_eval_name(run_dir, instances))
                 missing = [e for e in saved if stored is None or e not in stored.epochs]
                 if finished and not missing:
@@ -274,7 +275,7 @@ class Workspace:
                     evaluated = True
             if pending and not evaluated:
                 wait(poll_s)
-        return {name: self._cached(_eval_name(self._run_dir(*offline[name]), instances)) for name in names}
+        return {name: self._cached(_eval_name(run_dir, instances)) for name, run_dir in run_dirs.items()}
 
     def _store_part(self, name: str, part) -> None:
         """Store `part` merged with what eval/<name> holds already (under a lock: a follower and the
