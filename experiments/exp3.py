@@ -23,11 +23,10 @@ from experiments.exp1 import chosen_epoch
 from experiments.scales import collect_workers
 from experiments.stages import Workspace, config_name, per_seed_rates, write_csv
 from experiments.stats import mean_ci, median_ci
-from experiments.whole_task import run_problems
+from experiments.whole_task import RATES, run_problems, task_rates
 from mjx_tamp.evaluate.instances import load_instances
 
 LEARNED = ("bc-rnn", "bcq")
-WHOLE_TASK_RATES = ("task_success", "push_success", "task_success_replanning", "push_success_replanning")
 
 
 def run(ws: Workspace) -> dict:
@@ -61,40 +60,17 @@ def run(ws: Workspace) -> dict:
                 missing.append(f"{name} on {k} objects")
         records = run_problems(out / f"whole_task_{k}obj.jsonl", k, s.whole_task_problems, s.instance_seed,
                                s.budget_s, skills, collect_workers(), s.whole_task_replans)
-        task = _whole_task_rates(records, list(push))
+        task = task_rates(records, list(push))
         results["objects"][str(k)] = {"push_success": push, "whole_task": task,
                                       "tamp_solved": float(np.mean([r["solved"] for r in records])),
                                       "instances": load_instances(instances).source}
-        rows += [(k, name, *push[name], *(task[name][key] for key in WHOLE_TASK_RATES)) for name in push]
+        rows += [(k, name, *push[name], *(task[name][key] for key in RATES)) for name in push]
     header = ("objects", "policy", "push_median", "push_ci90_low", "push_ci90_high", "task_success", "task_push_success",
               "task_success_replanning", "task_push_success_replanning")
     write_csv(out / "table.csv", header, rows)
     (out / "table.md").write_text(table_markdown(rows))
     (out / "results.json").write_text(json.dumps(results, indent=2) + "\n")
     return results
-
-
-def _whole_task_rates(records: list[dict], policies: list[str]) -> dict[str, dict]:
-    """Per policy, over solved problems (and, for learned policies, over their seeds): open loop and with
-    replanning (NaN where the records hold no replanning runs), the mean number of replans, and the
-    fraction of replanning runs in which a replan failed (a block tipped or off the table, or no plan
-    within the budget; NaN for records written before they kept the reason)."""
-    out = {}
-    for policy in policies:
-        runs = [r["skills"][name] for r in records if r["solved"]
-                for name in r["skills"] if name == policy or name.startswith(policy + "/")]
-        replanned = [x["replanning"] for x in runs if "replanning" in x]
-        failed = [bool(x["replan_error"]) for x in replanned if "replan_error" in x]
-        out[policy] = {"executions": len(runs), "replans": _mean(replanned, "replans"),
-                       "replan_failed": float(np.mean(failed)) if failed else float("nan")}
-        for key in ("task_success", "push_success"):
-            out[policy][key] = _mean(runs, key)
-            out[policy][f"{key}_replanning"] = _mean(replanned, key)
-    return out
-
-
-def _mean(runs: list[dict], key: str) -> float:
-    return float(np.mean([x[key] for x in runs])) if runs else float("nan")
 
 
 def table_markdown(rows) -> str:
