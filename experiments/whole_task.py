@@ -87,7 +87,7 @@ def summarize(path: Path, resamples: int = 2000) -> dict:
     """The records of one run_problems file: how many problems and how many solved, `task_rates` of
     every skill alone, and for each policy run with several seeds (skills "NAME/seedI" or "NAME_seedI")
     the median [90 % bootstrap CI] over its seeds of each of RATES."""
-    records = list(_read(path).values()) if path.exists() else []
+    records = list(_read(path).values())
     if not records:
         raise MjxTampError(f"{path} holds no whole-task records: give a JSON-lines file that "
                            "experiments.whole_task.run_problems wrote")
