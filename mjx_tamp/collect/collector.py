@@ -199,6 +199,9 @@ def _mjx_runner(config: CollectConfig):
 
 
 def _merge(out: Path, config: CollectConfig, elapsed_s: float) -> dict:
+    """Write the dataset from the first `config.demos` demos. Its statistics count the problems up to
+    the last of them: parts after it (a larger earlier collection in the folder, or problems that
+    other workers finished meanwhile) are neither in the dataset nor in its statistics."""
     import numpy as np
 
     from learners.writer import write_episodes
@@ -206,9 +209,11 @@ def _merge(out: Path, config: CollectConfig, elapsed_s: float) -> dict:
 
     demo_parts, attrs, scripted, statuses = [], [], [], []
     for k, path in sorted(finished_parts(out).items()):
+        if len(demo_parts) == config.demos:
+            break
         with np.load(path) as f:  # reads only the members asked for
             statuses.append(str(f["status"]))
-            if statuses[-1] == "demo" and len(demo_parts) < config.demos:
+            if statuses[-1] == "demo":
                 demo_parts.append(path)
                 attrs.append({"tamp_goal": f["tamp_goal"], "scripted_success": bool(f["scripted_success"]),
                               "problem": k, "raw_steps": int(f["raw_steps"])})

@@ -1,6 +1,7 @@
 """Collection from real TAMP problems (a few seconds per demo on a 2-core CPU)."""
 
 import os
+import shutil
 import signal
 import subprocess
 import sys
@@ -56,6 +57,19 @@ def test_sigkill_and_rerun_gives_the_same_dataset(reference_run, tmp_path):
     ours, theirs = _arrays(tmp_path / "demos.hdf5"), _arrays(ref_out / "demos.hdf5")
     assert ours.keys() == theirs.keys()
     for key in ours:
+        np.testing.assert_array_equal(ours[key], theirs[key])
+
+
+def test_fewer_demos_from_a_larger_collection_count_only_their_problems(reference_run, tmp_path):
+    ref_out, ref = reference_run
+    shutil.copytree(ref_out, tmp_path, dirs_exist_ok=True)
+    record = collect(tmp_path, CollectConfig(demos=1, seed=1, budget_s=20.0), progress=False)
+    with h5py.File(ref_out / "demos.hdf5", "r") as f:
+        first_problem = int(f["data/demo_0"].attrs["problem"])
+    assert first_problem + 1 < ref["problems"], "the reference should have problems after its first demo"
+    assert (record["demos"], record["problems"]) == (1, first_problem + 1)
+    ours, theirs = _arrays(tmp_path / "demos.hdf5"), _arrays(ref_out / "demos.hdf5")
+    for key in (k for k in ours if k.startswith("data/demo_0/")):
         np.testing.assert_array_equal(ours[key], theirs[key])
 
 
