@@ -12,7 +12,7 @@ import pytest
 from planners import sas
 from planners.deadline import BudgetSpent, until
 from planners.downward import find_plan
-from planners.grounding import Grounder
+from planners.grounding import Grounder, GroundTask
 from planners.logic import Facts, State, match
 from planners.pddl import Atom, Literal, parse_domain
 
@@ -98,14 +98,28 @@ def test_writing_the_task_stops_once_the_solver_deadline_passed():
     assert find_plan(ground_task, timeout_s=10).solved
 
 
+def grid_task(n: int) -> GroundTask:
+    """An n x n grid of places linked both ways, the goal z one step from the corner but mined: unsolvable,
+    yet only an exhaustive search can tell, and blind search over the visited places takes long (n = 5: over
+    20 s on a 2-core CPU)."""
+    steps = ((0, 1), (1, 0), (0, -1), (-1, 0))
+    links = [f"link p{i}{j} p{i + di}{j + dj}" for i in range(n) for j in range(n) for di, dj in steps
+             if 0 <= i + di < n and 0 <= j + dj < n]
+    return task(["at p00", "link p00 z", "armed m", "near m z", *links], failed=["reach m z"], goal="at z")
+
+
 def test_time_limit_is_kept_and_errors_are_reported():
+    long_search = grid_task(5)
+    for _ in range(2):  # timeouts are not cached: the second call searches again
+        start = time.perf_counter()
+        result = find_plan(long_search, timeout_s=0.3, search=SEARCH_OPTIMAL)
+        assert result.status == "timeout" and "killed" in result.message and not result.cached
+        assert time.perf_counter() - start < 1.3  # killed at the limit, not left to finish
+    assert find_plan(grid_task(4), timeout_s=10, search=SEARCH_OPTIMAL).status == "unsolvable"  # a search that ends
     fresh = task(LINE + ["link c a"])  # a task no other test plans, so no cached answer
-    start = time.perf_counter()
-    assert find_plan(fresh, timeout_s=0.001).status == "timeout"
-    assert time.perf_counter() - start < 1.0
     error = find_plan(fresh, timeout_s=10, search=("--search", "no_such_search()"))
     assert error.status == "error" and "exit code" in error.message
-    result = find_plan(fresh, timeout_s=10)  # timeouts and errors are not cached
+    result = find_plan(fresh, timeout_s=10)  # errors are not cached
     assert result.solved and not result.cached
 
 
