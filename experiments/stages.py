@@ -99,12 +99,13 @@ class Workspace:
 
     # -- data ---------------------------------------------------------------------------------
     def demos(self, n: int) -> Path:
-        """The first `n` demos of the collection (collecting more problems when needed)."""
-        from mjx_tamp.collect.collector import DATASET, CollectConfig, collect
-
+        """The first `n` demos of the collection (collecting more problems when needed). A folder that
+        holds them needs no TAMP stack (OMPL, mink, Fast Downward), e.g. on a GPU machine it was carried to."""
         path = self.root / "data" / f"demos_{n}.hdf5"
         if path.exists():
             return path
+        from mjx_tamp.collect.collector import DATASET, CollectConfig, collect
+
         s = self.scale
         config = CollectConfig(demos=n, n_objects=1, seed=s.collect_seed, budget_s=s.budget_s,
                                workers=min(collect_workers(), n))
@@ -124,11 +125,11 @@ class Workspace:
 
     def instances(self, n_objects: int, purpose: str = "eval") -> Path:
         """Push starts from `n_objects`-block TAMP problems; TQC trains on other problems ('train')."""
-        from mjx_tamp.evaluate.tamp_instances import tamp_instances
-
         path = self.root / "instances" / f"{purpose}_{n_objects}obj.npz"
         if path.exists():
             return path
+        from mjx_tamp.evaluate.tamp_instances import tamp_instances
+
         s = self.scale
         seed = {"eval": s.instance_seed, "train": s.instance_seed + 1}[purpose]
         with self._timed(f"instances {purpose} {n_objects} objects"):
