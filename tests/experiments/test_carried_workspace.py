@@ -1,5 +1,5 @@
 """A workspace carried to another machine with its data and instances trains and evaluates there without
-the TAMP stack (OMPL, mink, Fast Downward's planner modules): only making data or instances needs it."""
+the TAMP stack (OMPL, mink and the `planners` package): only making data or instances needs it."""
 
 import subprocess
 import sys
