@@ -21,7 +21,7 @@ from pathlib import Path
 import jax
 import numpy as np
 
-from experiments.op_profile import op_times
+from experiments.op_profile import moved_bytes, op_times
 from learners import (DataConfig, Dataset, default_config, load_dataset, seed_keys, with_overrides,
                       write_synthetic)
 from learners.registry import config_class
@@ -78,8 +78,10 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--data-dir", default="/tmp/mjx_tamp_bench", help="synthetic datasets (reused)")
     p.add_argument("--out", help="also write the JSON report here")
     p.add_argument("--no-memory", action="store_true", help="skip the 10k-demo memory measurement")
-    p.add_argument("--unroll", action="store_true", help="unroll BC-RNN's LSTM time loop")
+    p.add_argument("--scan", action="store_true", help="BC-RNN's LSTM time loop as lax.scan (default: unrolled)")
     p.add_argument("--profile", action="store_true", help="also profile one epoch: time per op (kernel)")
+    p.add_argument("--moved-bytes", action="store_true",
+                   help="also count the bytes one compiled epoch copies and transposes (op_profile.moved_bytes)")
     p.add_argument("--seeds", type=int, nargs="+", help="seed counts to time (default: 1 20 60, tiny 1 2 3)")
     p.add_argument("--matmul-precision",
                    choices=["default", "high", "highest", "bfloat16", "tensorfloat32", "float32"],
@@ -103,8 +105,8 @@ def _dataset(data_dir: Path, demos: int) -> str:
 def _config(args, algo: str, data: str, seeds: int):
     config = default_config(algo, data, seeds=seeds)
     overrides = dict(TINY_NETS[algo]) if args.tiny else {}
-    if args.unroll and algo == "bc-rnn":
-        overrides["algo.unroll"] = "true"
+    if args.scan and algo == "bc-rnn":
+        overrides["algo.unroll"] = "false"
     return with_overrides(config, overrides)
 
 
@@ -131,9 +133,12 @@ def _throughput(args, algo: str, path: str, dataset: Dataset, seeds: int, epochs
            "vs_robomimic": round(rate / ROBOMIMIC_STEPS_PER_S[algo], 1),
            "policy_params_per_seed": int(params),
            "final_train_loss": float(np.mean(metrics["train/loss"]))}
-    if args.profile:  # one more epoch under the profiler: where its time goes
+    if args.profile or args.moved_bytes:
         hlo = progs.epoch.lower(runners, dataset.data).compile().as_text()
-        row["profile"] = op_times(lambda: jax.block_until_ready(progs.epoch(runners, dataset.data)), hlo_text=hlo)
+        if args.moved_bytes:
+            row["moved_gb"] = {op: round(n / 1e9, 2) for op, n in moved_bytes(hlo).items()}
+        if args.profile:  # one more epoch under the profiler: where its time goes
+            row["profile"] = op_times(lambda: jax.block_until_ready(progs.epoch(runners, dataset.data)), hlo_text=hlo)
     print(f"{algo} × {seeds} seeds: {rate:.0f} steps/s", file=sys.stderr)
     return row
 
@@ -142,7 +147,7 @@ def _memory(args, algo: str, data: str, seeds: int) -> dict:
     """Peak device memory of `seeds` seeds on `data`, measured in a fresh process."""
     cmd = [sys.executable, __file__, "--memory-probe", algo, "--probe-data", data,
            "--probe-seeds", str(seeds)]
-    cmd += ["--tiny"] * args.tiny + ["--unroll"] * args.unroll
+    cmd += ["--tiny"] * args.tiny + ["--scan"] * args.scan
     cmd += ["--matmul-precision", args.matmul_precision] if args.matmul_precision else []
     out = subprocess.run(cmd, check=True, capture_output=True, text=True).stdout
     return json.loads(out.strip().splitlines()[-1])
@@ -190,6 +195,8 @@ def _markdown(report: dict) -> str:
         lines += [f"| {m['algo']} | {m['seeds']} | {m['transitions']} | {m['dataset_gib']} | "
                   f"{m['train_state_gib']} | {m['epoch_temp_gib']} | {m['peak_gib']} |"
                   for m in report["memory"]]
+    lines += [f"\nOne compiled epoch of {r['algo']} × {r['seeds']} seeds copies {r['moved_gb']['copy']} GB and "
+              f"transposes {r['moved_gb']['transpose']} GB" for r in report["throughput"] if "moved_gb" in r]
     for r in (r for r in report["throughput"] if "profile" in r):
         lines += ["", f"One epoch of {r['algo']} × {r['seeds']} seeds under the profiler: "
                   f"{r['profile']['total_ms']} ms of ops", "", "| op | ms | calls | share | JAX source |",

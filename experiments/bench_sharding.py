@@ -54,7 +54,7 @@ EVAL_TINY = {"seeds": 3, "checkpoints": 2, "instances": 2, "horizon": 3}
 
 def main(argv=None) -> None:
     args = _parser().parse_args(argv)
-    args.unroll = False  # read by bench_learners._config
+    args.scan = False  # read by bench_learners._config
     if args.algos is None:
         args.algos = ["bc-rnn"] if args.tiny else ["bc-rnn", "bcq"]
     if args.seeds is None:

@@ -7,6 +7,7 @@ TensorBoard: `op_times(fn)` runs `fn()` under a trace and reads the trace back w
 
 from __future__ import annotations
 
+import math
 import re
 import tempfile
 from collections import defaultdict
@@ -57,6 +58,37 @@ def op_times(fn: Callable[[], object], top: int = 20, hlo_text: str | None = Non
 def op_sources(hlo_text: str) -> dict[str, str]:
     """{HLO instruction name: its JAX `op_name` metadata} of a compiled program's text."""
     return {m[1]: m[2] for m in re.finditer(r'%([\w.\-]+) = [^\n]*?metadata=\{op_name="([^"]*)"', hlo_text)}
+
+
+def moved_bytes(hlo_text: str, ops: tuple[str, ...] = ("copy", "transpose")) -> dict[str, int]:
+    """Bytes the `ops` instructions of a compiled program write in one call of it, read from its text
+    (`as_text()`): each instruction counted once per run of its computation, so inside a while loop's
+    body once per trip (XLA's known trip counts; nested loops multiply; a loop of unknown count counts
+    once). Copies are where buffers could not be updated in place; transposes are layout changes."""
+    computations = dict(re.findall(r"(?m)^(?:ENTRY )?%([\w.\-]+) [^\n]*\{\n(.*?)\n\}", hlo_text, re.S))
+    entry = re.search(r"(?m)^ENTRY %([\w.\-]+)", hlo_text)[1]
+    runs = defaultdict(int)
+
+    def visit(name: str, times: int) -> None:
+        runs[name] += times
+        for line in computations.get(name, "").splitlines():
+            trip = re.search(r'"known_trip_count":\{"n":"(\d+)"', line)
+            for key, callee in re.findall(r"\b(calls|body|condition|to_apply)=%([\w.\-]+)", line):
+                visit(callee, times * (int(trip[1]) if trip and key in ("body", "condition") else 1))
+
+    visit(entry, 1)
+    moved = dict.fromkeys(ops, 0)
+    for name, body in computations.items():
+        for op in ops:
+            for dtype, dims in re.findall(r"= (\w+)\[([\d,]*)\]\S* " + op + r"\(", body):
+                if dtype not in _BYTES:
+                    raise ValueError(f"moved_bytes: no size known for the element type {dtype!r} of a {op} in {name}")
+                moved[op] += runs[name] * _BYTES[dtype] * math.prod(int(d) for d in dims.split(",") if d)
+    return moved
+
+
+_BYTES = {"c128": 16, "c64": 8, "f64": 8, "s64": 8, "u64": 8, "f32": 4, "s32": 4, "u32": 4, "bf16": 2, "f16": 2,
+          "s16": 2, "u16": 2, "s8": 1, "u8": 1, "pred": 1}
 
 
 def _ms(totals: dict[str, float]) -> dict[str, float]:

@@ -35,7 +35,7 @@ class BCRNNConfig:
     seq_len: int = 10
     learning_rate: float = 1e-4
     batch_size: int = 100
-    unroll: bool = False  # unroll the LSTM's time loop (same results; compiles slower)
+    unroll: bool = True  # the LSTM's time loop in Python, batch-major (False: lax.scan, for long windows)
 
 
 @struct.dataclass

@@ -45,8 +45,10 @@ class LSTM(nn.Module):
 
     Gates (i, f, g, o) of one layer share one kernel; the input projection of a whole sequence is one
     matrix product, and only the recurrent product runs inside the time loop, forwards and (for the
-    gradient, `_run_layer`) backwards (`unroll`: unroll it, which compiles slower). Weights and
-    biases ~ U(-1/sqrt(hidden), 1/sqrt(hidden)) as torch.nn.LSTM (whose two biases are summed here).
+    gradient, `_run_layer`) backwards. The loop is a `lax.scan` over time-major arrays, or (`unroll`)
+    a Python loop over the batch-major ones: no loop on the device, no transposes, more to compile.
+    Weights and biases ~ U(-1/sqrt(hidden), 1/sqrt(hidden)) as torch.nn.LSTM (whose two biases are
+    summed here).
     """
 
     hidden: int
@@ -57,7 +59,8 @@ class LSTM(nn.Module):
     def __call__(self, xs, carry):
         h0, c0 = carry
         init = _uniform(self.hidden ** -0.5)
-        xs = jnp.moveaxis(xs, -2, 0)  # (T, ..., D)
+        if not self.unroll:
+            xs = jnp.moveaxis(xs, -2, 0)  # (T, ..., D)
         hs, cs = [], []
         for layer in range(self.layers):
             w_in = self.param(f"w_in_{layer}", init, (xs.shape[-1], 4 * self.hidden))
@@ -67,16 +70,39 @@ class LSTM(nn.Module):
             xs, (h, c) = _run_layer(xs @ w_in + bias, w_rec, (h0[layer], c0[layer]), self.unroll)
             hs.append(h)
             cs.append(c)
-        return jnp.moveaxis(xs, 0, -2), (jnp.stack(hs), jnp.stack(cs))
+        return (xs if self.unroll else jnp.moveaxis(xs, 0, -2)), (jnp.stack(hs), jnp.stack(cs))
+
+
+def _time_axis(unroll: bool) -> int:
+    """Where time is in the layer's arrays: leading for the scan, after the batch axes when unrolled."""
+    return -2 if unroll else 0
+
+
+def _over_time(step, carry, xs, unroll: bool, reverse: bool = False):
+    """`lax.scan(step, carry, xs)` over the time axis (`_time_axis`) of every array in xs; unrolled, the
+    outputs are stacked on that axis too."""
+    if not unroll:
+        return jax.lax.scan(step, carry, xs, reverse=reverse)
+    steps = jax.tree.leaves(xs)[0].shape[-2]
+    ys = [None] * steps
+    for t in reversed(range(steps)) if reverse else range(steps):
+        carry, ys[t] = step(carry, jax.tree.map(lambda x: x[..., t, :], xs))
+    return carry, jax.tree.map(lambda *y: jnp.stack(y, axis=-2), *ys)
+
+
+def _shifted(first, xs, axis: int):
+    """[first, xs[0], ..., xs[T-2]] along the time axis: the previous step's value at every step."""
+    previous = jax.lax.slice_in_dim(xs, 0, xs.shape[axis] - 1, axis=axis)
+    return jnp.concatenate([jnp.expand_dims(first, axis), previous], axis=axis)
 
 
 @partial(jax.custom_vjp, nondiff_argnums=(3,))
 def _run_layer(projected, w_rec, carry, unroll: bool):
-    """One LSTM layer over time given the input projections (T, ..., 4H): hidden states (T, ..., H) and the
-    final (h, c).
+    """One LSTM layer over time given the input projections (4H features, time on `_time_axis`): hidden
+    states (H features) and the final (h, c).
 
     Its gradient (`_layer_bwd`) runs only the recurrent product backwards in time and forms the gradient
-    of `w_rec` after the loop, as one product over all T steps, where differentiating the scan would add
+    of `w_rec` after the loop, as one product over all T steps, where differentiating the loop would add
     T small products into it inside the loop."""
     (hs, _, _), final = _layer_scan(projected, w_rec, carry, unroll)
     return hs, final
@@ -93,7 +119,7 @@ def _layer_scan(projected, w_rec, carry, unroll: bool):
         h = o * jnp.tanh(c)
         return (h, c), (h, c, jnp.concatenate([i, f, g, o], axis=-1))
 
-    final, (hs, cs, gates) = jax.lax.scan(step, carry, projected, unroll=unroll)
+    final, (hs, cs, gates) = _over_time(step, carry, projected, unroll)
     return (hs, cs, gates), final
 
 
@@ -105,7 +131,7 @@ def _layer_fwd(projected, w_rec, carry, unroll: bool):
 def _layer_bwd(unroll: bool, saved, cotangents):
     w_rec, (h0, c0), hs, cs, gates = saved
     ct_hs, (ct_h, ct_c) = cotangents
-    c_prev = jnp.concatenate([c0[None], cs[:-1]])
+    axis = _time_axis(unroll)
 
     def step(carry, xs):
         dh_next, dc_next = carry
@@ -118,9 +144,11 @@ def _layer_bwd(unroll: bool, saved, cotangents):
                               dh * tanh_c * o * (1 - o)], axis=-1)  # d loss / d pre-activations
         return (dz @ w_rec.T, dc * f), dz
 
-    (dh0, dc0), dz = jax.lax.scan(step, (ct_h, ct_c), (ct_hs, cs, c_prev, gates), reverse=True, unroll=unroll)
-    h_prev = jnp.concatenate([h0[None], hs[:-1]])
-    d_w_rec = jnp.einsum("t...h,t...g->hg", h_prev, dz)
+    (dh0, dc0), dz = _over_time(step, (ct_h, ct_c), (ct_hs, cs, _shifted(c0, cs, axis), gates), unroll,
+                                reverse=True)
+    h_prev = _shifted(h0, hs, axis)
+    batch_and_time = tuple(range(h_prev.ndim - 1))
+    d_w_rec = jnp.tensordot(h_prev, dz, axes=(batch_and_time, batch_and_time))
     return dz, d_w_rec, (dh0, dc0)
 
 
