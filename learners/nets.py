@@ -46,7 +46,8 @@ class LSTM(nn.Module):
     Gates (i, f, g, o) of one layer share one kernel; the input projection of a whole sequence is one
     matrix product, and only the recurrent product runs inside the time loop, forwards and (for the
     gradient, `_run_layer`) backwards. The loop is a `lax.scan` over time-major arrays, or (`unroll`)
-    a Python loop over the batch-major ones: no loop on the device, no transposes, more to compile.
+    a Python loop over the batch-major ones: no loop on the device and no change of layout, more to
+    compile.
     Weights and biases ~ U(-1/sqrt(hidden), 1/sqrt(hidden)) as torch.nn.LSTM (whose two biases are
     summed here).
     """

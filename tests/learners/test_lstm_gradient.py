@@ -34,10 +34,13 @@ def inputs():
     return (projected, w_rec, h0, c0), (jax.random.normal(k[4], (T, B, H)), jax.random.normal(k[5], (B, H)))
 
 
-def _batch_major(layer):
-    """`layer` (the unrolled one, which takes time after the batch axes) on time-major arrays."""
+def _hand_written(unroll):
+    """The layer with its hand-written gradient, on time-major arrays (the unrolled one takes time
+    after the batch axes: swapped in and out)."""
     def run(projected, w_rec, carry):
-        hs, final = layer(jnp.swapaxes(projected, 0, -2), w_rec, carry)
+        if not unroll:
+            return _run_layer(projected, w_rec, carry, False)
+        hs, final = _run_layer(jnp.swapaxes(projected, 0, -2), w_rec, carry, True)
         return jnp.swapaxes(hs, 0, -2), final
     return run
 
@@ -45,8 +48,7 @@ def _batch_major(layer):
 @pytest.mark.parametrize("unroll", [False, True])
 def test_gradient_matches_autodiff_for_every_input(inputs, unroll):
     args, weights = inputs
-    layer = lambda p, w, c: _run_layer(p, w, c, unroll)  # noqa: E731
-    mine = jax.grad(_loss(_batch_major(layer) if unroll else layer, *weights), argnums=(0, 1, 2, 3))(*args)
+    mine = jax.grad(_loss(_hand_written(unroll), *weights), argnums=(0, 1, 2, 3))(*args)
     reference = jax.grad(_loss(_autodiff_layer, *weights), argnums=(0, 1, 2, 3))(*args)
     for name, a, b in zip(("projected", "w_rec", "h0", "c0"), mine, reference):
         assert float(jnp.abs(b).max()) > 0.1, name  # the check is not vacuous
@@ -62,8 +64,7 @@ def test_gradient_matches_autodiff_vmapped_over_seeds(inputs, unroll):
     def grads(layer):
         return jax.vmap(jax.grad(_loss(layer, *weights), argnums=(0, 1)), in_axes=(0, 0, None, None))(*seeds, h0, c0)
 
-    layer = lambda p, w, c: _run_layer(p, w, c, unroll)  # noqa: E731
-    for a, b in zip(grads(_batch_major(layer) if unroll else layer), grads(_autodiff_layer)):
+    for a, b in zip(grads(_hand_written(unroll)), grads(_autodiff_layer)):
         np.testing.assert_allclose(a, b, rtol=1e-5, atol=1e-5)
 
 
