@@ -53,7 +53,7 @@ def run(ws: Workspace) -> dict:
                 "at_chosen": median_ci(rates[evaluation.epochs.index(best)], s.bootstrap),
                 "at_epoch_500": (median_ci(rates[evaluation.epochs.index(500)], s.bootstrap)
                                  if 500 in evaluation.epochs else None),
-                "final": median_ci(rates[-1], s.bootstrap),
+                "final": median_ci(rates[-1], s.bootstrap), "final_epoch": evaluation.epochs[-1],
                 "physics_failures": int(evaluation.failed.sum()),
             }
     datasets = {n: ws.demo_stats(n) for n in sorted(sizes)}

@@ -33,7 +33,7 @@ def write_report(root: Path) -> Path:
                 else " The sizes are the paper's; only these learner settings differ from it." if changed else "")
              + "\n"]
     if "exp1" in results:
-        parts.append(_exp1(results["exp1"]))
+        parts.append(_exp1(results["exp1"], scale["epochs"]))
     if "exp2" in results:
         parts.append(_exp2(results["exp2"]))
     if "exp3" in results:
@@ -58,8 +58,11 @@ def _ci(triple) -> str:
     return f"{_pct(m)} [{_pct(lo)}, {_pct(hi)}]"
 
 
-def _exp1(r: dict) -> str:
+def _exp1(r: dict, epochs: int) -> str:
+    """The table of Experiment 1; `epochs` is the scale's, so that a run evaluated only part of the way
+    (its final checkpoint earlier) is marked as such rather than read as finished."""
     base, collected = r["scripted_push_success"], r["collection_scripted_push_success"]
+    partial = {name: c["final_epoch"] for name, c in r["configs"].items() if c.get("final_epoch", epochs) < epochs}
     lines = ["## Experiment 1 — dataset size\n",
              f"Scripted push on the evaluation instances: {_pct(base)} % (collection's executor: "
              f"{_pct(collected) if collected is not None else '—'} %; paper: {PAPER_SCRIPTED:.0f} %).\n"
@@ -71,9 +74,13 @@ def _exp1(r: dict) -> str:
         paper = PAPER_TRANSITIONS.get(size)
         at500 = c["at_epoch_500"]
         lines.append(f"| {name} | {r['transitions'][size]:,} ({f'{paper:,}' if paper else '—'}) | {c['chosen_epoch']} | "
-                     f"{_ci(c['at_chosen'])} | {_ci(at500) if at500 else '—'} | {_ci(c['final'])} | "
+                     f"{_ci(c['at_chosen'])} | {_ci(at500) if at500 else '—'} | {_ci(c['final'])}"
+                     f"{f' at {partial[name]}' if name in partial else ''} | "
                      f"{'yes' if c['final'][0] > base else 'no'} | "
                      f"{('yes' if at500[0] >= 2 * base else 'no') if at500 else '—'} |")
+    if partial:
+        lines += ["", f"Evaluated only up to an earlier checkpoint than epoch {epochs} (so the chosen epoch is the best so "
+                  "far, and final is that checkpoint): " + ", ".join(f"{n} (epoch {e})" for n, e in partial.items()) + "."]
     lines += ["", "Figure: `exp1/success_vs_epoch.png`; every number: `exp1/success.csv`, `exp1/summary.csv`.",
               "Paper: all six learned policies above the scripted push; ORL1k and ORL10k at least twice it after "
               "500 epochs. Our scripted push is much stronger than the paper's (see experiments/BENCHMARKS.md: short "

@@ -1,8 +1,8 @@
-"""REPORT.md's header tells a changed learner setting from a changed size."""
+"""REPORT.md: the header tells a changed learner setting from a changed size; Experiment 1 marks partial runs."""
 
 import json
 
-from experiments.report import _exp3, write_report
+from experiments.report import _exp1, _exp3, write_report
 from experiments.scales import SCALES, with_overrides
 
 
@@ -42,3 +42,26 @@ def test_the_failed_replan_lines_leave_out_what_was_not_measured():
     lines = _exp3(_exp3_results({"scripted": float("nan")})).splitlines()
     assert "- none on record (no replanning runs, or records that predate the reasons)" in lines
     assert not any("nan" in line for line in lines)
+
+
+def _exp1_results(final_epochs: dict[str, int | None]) -> dict:
+    """Experiment 1 results with one configuration per name; None: a results.json written before
+    `final_epoch` was kept."""
+    config = {"chosen_epoch": 50, "at_chosen": (0.8, 0.7, 0.9), "at_epoch_500": None, "final": (0.8, 0.7, 0.9)}
+    return {"scripted_push_success": 0.95, "collection_scripted_push_success": 0.9,
+            "transitions": {"100": 1000, "1k": 10000},
+            "configs": {name: config | ({} if e is None else {"final_epoch": e}) for name, e in final_epochs.items()}}
+
+
+def test_a_run_evaluated_part_of_the_way_is_marked():
+    lines = _exp1(_exp1_results({"IL100": 1250, "IL1k": 2000}), epochs=2000).splitlines()
+    row = {line.split(" | ")[0]: line for line in lines if line.startswith("| IL")}
+    assert "at 1250" in row["| IL100"] and " at " not in row["| IL1k"]
+    note = [line for line in lines if line.startswith("Evaluated only up to")]
+    assert len(note) == 1 and "IL100 (epoch 1250)" in note[0] and "IL1k" not in note[0]
+
+
+def test_finished_runs_and_older_results_carry_no_mark():
+    lines = _exp1(_exp1_results({"IL100": 2000, "IL1k": None}), epochs=2000).splitlines()
+    assert not any(line.startswith("Evaluated only up to") for line in lines)
+    assert not any(" at " in line for line in lines if line.startswith("| IL"))
