@@ -20,6 +20,7 @@ import time
 import jax
 import numpy as np
 
+from experiments.device_memory import peak_memory_gib
 from learners import BCQConfig, BCRNNConfig, Spec, make_learner
 from learners.normalize import NormStats
 from mjx_tamp.env.mjx_env import MjxPushEnv
@@ -59,9 +60,8 @@ def time_program(env, policy, params, instances, horizon, per_instance, warm_cac
     record = {"rollouts": episodes, "seconds": seconds, "policy_steps_per_s": episodes * horizon / seconds,
               "physics_steps_per_s": episodes * horizon * env.layout.n_substeps / seconds,
               "physics_failures": int(np.asarray(out["failed"]).sum()), **timings}
-    stats = jax.devices()[0].memory_stats() or {}
-    if "peak_bytes_in_use" in stats:
-        record["peak_gpu_memory_gib"] = stats["peak_bytes_in_use"] / 2**30
+    if (peak_gib := peak_memory_gib()) is not None:
+        record["peak_gpu_memory_gib"] = peak_gib
     return record
 
 

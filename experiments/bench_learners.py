@@ -21,6 +21,7 @@ from pathlib import Path
 import jax
 import numpy as np
 
+from experiments.device_memory import peak_memory_gib
 from experiments.op_profile import moved_bytes, op_times
 from learners import (DataConfig, Dataset, default_config, load_dataset, seed_keys, with_overrides,
                       write_synthetic)
@@ -162,13 +163,13 @@ def _memory_probe(args) -> dict:
     for _ in range(2):
         runners, metrics = epoch(runners, dataset.data)
     jax.block_until_ready(metrics)
-    stats = jax.devices()[0].memory_stats() or {}  # empty on CPU
     gib = lambda n: round(n / 2**30, 3)
+    peak_gib = peak_memory_gib()
     return {"algo": args.memory_probe, "seeds": args.probe_seeds, "transitions": dataset.transitions,
             "dataset_gib": gib(sum(x.nbytes for x in jax.tree.leaves(dataset.data))),
             "train_state_gib": gib(sum(x.nbytes for x in jax.tree.leaves(runners))),
             "epoch_temp_gib": gib(epoch.memory_analysis().temp_size_in_bytes),
-            "peak_gib": gib(stats["peak_bytes_in_use"]) if "peak_bytes_in_use" in stats else None}
+            "peak_gib": None if peak_gib is None else round(peak_gib, 3)}
 
 
 def _sweep_hours(rows: list[dict]) -> dict:

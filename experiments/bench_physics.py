@@ -22,6 +22,7 @@ import jax.numpy as jnp
 import mujoco
 import numpy as np
 
+from experiments.device_memory import peak_memory_gib
 from models import SceneConfig, build_scene
 from mjx_tamp.env.mjx_env import MjxPushEnv
 from mjx_tamp.env.reference import push_actions, reference_instance
@@ -102,9 +103,8 @@ def bench_mjx(env: MjxPushEnv, instance, actions, batch: int, seed: int = 0) -> 
         "failed_envs": int(np.asarray(failed).sum()),
         "finite": bool(np.all(np.isfinite(np.asarray(obs)))),
     }
-    stats = jax.devices()[0].memory_stats() or {}
-    if "peak_bytes_in_use" in stats:
-        record["peak_gpu_memory_gib"] = stats["peak_bytes_in_use"] / 2**30
+    if (peak_gib := peak_memory_gib()) is not None:
+        record["peak_gpu_memory_gib"] = peak_gib
     return record
 
 

@@ -24,6 +24,7 @@ from pathlib import Path
 import jax
 import jax.numpy as jnp
 
+from experiments.device_memory import peak_memory_gib
 from learners.checkpoint import Checkpoints
 from mjx_tamp.evaluate.instances import reference_instances
 from mjx_tamp.online.config import OnlineConfig, with_overrides
@@ -53,9 +54,8 @@ def time_rounds(config: OnlineConfig, rounds: int, save_dir: Path | None) -> dic
                "failed_envs": int(jax.device_get(metrics["failed"]).sum())}
     if save_dir is not None:
         record["checkpoint_s"] = _time_save(save_dir, runners)
-    stats = jax.devices()[0].memory_stats() or {}
-    if "peak_bytes_in_use" in stats:
-        record["peak_gpu_memory_gib"] = stats["peak_bytes_in_use"] / 2**30
+    if (peak_gib := peak_memory_gib()) is not None:
+        record["peak_gpu_memory_gib"] = peak_gib
     return record
 
 
