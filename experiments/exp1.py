@@ -23,6 +23,14 @@ def chosen_epoch(evaluation) -> int:
     return int(evaluation.epochs[int(np.argmax(medians))])
 
 
+def plot_success(path, curves: dict[str, tuple], baselines: dict[str, float], title: str):
+    """Success vs epoch, one panel per learner (IL, ORL): `curves` maps a configuration's name to
+    (algo, epochs, [C, 3] median and 90 % CI rows); `baselines` are horizontal lines."""
+    panels = {label: {name: (epochs, *np.asarray(stats).T) for name, (a, epochs, stats) in curves.items() if a == algo}
+              for algo, label in LEARNERS}
+    return band_plot(path, panels, baselines, xlabel="epoch", title=title)
+
+
 def run(ws: Workspace) -> dict:
     s = ws.scale
     out = ws.root / "exp1"
@@ -31,8 +39,8 @@ def run(ws: Workspace) -> dict:
     scripted_rate = float(per_seed_rates(ws.scripted(instances)).mean())
     results = {"scale": s.name, "instances": s.instances, "seeds": s.seeds, "configs": {}, "missing": [],
                "scripted_push_success": scripted_rate}
-    rows, summary, panels, sizes = [], [], {label: {} for _, label in LEARNERS}, set()
-    for algo, label in LEARNERS:
+    rows, summary, curves, sizes = [], [], {}, set()
+    for algo, _ in LEARNERS:
         for n in s.demo_sizes:
             name = config_name(algo, n)
             evaluation = ws.learned(algo, n, instances)
@@ -42,7 +50,7 @@ def run(ws: Workspace) -> dict:
             sizes.add(n)
             rates = per_seed_rates(evaluation)
             stats = median_ci_rows(rates, s.bootstrap)
-            panels[label][name] = (evaluation.epochs, *stats.T)
+            curves[name] = (algo, evaluation.epochs, stats)
             for c, epoch in enumerate(evaluation.epochs):
                 rows += [(name, algo, n, epoch, seed, rate) for seed, rate in enumerate(rates[c])]
                 summary.append((name, epoch, *stats[c]))
@@ -64,7 +72,7 @@ def run(ws: Workspace) -> dict:
         baselines["scripted push (collection)"] = results["collection_scripted_push_success"]
     write_csv(out / "success.csv", ("config", "algo", "demos", "epoch", "seed", "success_rate"), rows)
     write_csv(out / "summary.csv", ("config", "epoch", "median", "ci90_low", "ci90_high"), summary)
-    band_plot(out / "success_vs_epoch.png", panels, baselines, xlabel="epoch",
-              title=f"Experiment 1: dataset size ({s.name} scale; median, 90% CI over {s.seeds} seeds)")
+    plot_success(out / "success_vs_epoch.png", curves, baselines,
+                 title=f"Experiment 1: dataset size ({s.name} scale; median, 90% CI over {s.seeds} seeds)")
     (out / "results.json").write_text(json.dumps(results, indent=2) + "\n")
     return results
