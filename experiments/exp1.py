@@ -17,6 +17,9 @@ from experiments.stages import LEARNERS, Workspace, config_name, per_seed_rates,
 from experiments.stats import median_ci, median_ci_rows
 
 
+SUCCESS_COLUMNS = ("config", "algo", "demos", "epoch", "seed", "success_rate")  # exp1/success.csv
+
+
 def chosen_epoch(evaluation) -> int:
     """The checkpoint with the highest median success over seeds (the earliest of ties)."""
     medians = np.median(per_seed_rates(evaluation), axis=1)
@@ -70,7 +73,7 @@ def run(ws: Workspace) -> dict:
     baselines = {"scripted push (instances)": scripted_rate}
     if sizes:
         baselines["scripted push (collection)"] = results["collection_scripted_push_success"]
-    write_csv(out / "success.csv", ("config", "algo", "demos", "epoch", "seed", "success_rate"), rows)
+    write_csv(out / "success.csv", SUCCESS_COLUMNS, rows)
     write_csv(out / "summary.csv", ("config", "epoch", "median", "ci90_low", "ci90_high"), summary)
     plot_success(out / "success_vs_epoch.png", curves, baselines,
                  title=f"Experiment 1: dataset size ({s.name} scale; median, 90% CI over {s.seeds} seeds)")

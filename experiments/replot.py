@@ -17,12 +17,9 @@ from pathlib import Path
 
 import numpy as np
 
-from experiments.exp1 import plot_success
+from experiments.exp1 import SUCCESS_COLUMNS, plot_success
 from experiments.stats import median_ci_rows
 from mjx_tamp.errors import MjxTampError
-
-COLUMNS = ("config", "algo", "demos", "epoch", "seed", "success_rate")
-
 
 def read_success(spec: str) -> dict[str, tuple[str, list[int], np.ndarray]]:
     """`FILE[:NAMES]` → config → (algo, epochs, rates [C, S]), every checkpoint with every seed."""
@@ -30,17 +27,22 @@ def read_success(spec: str) -> dict[str, tuple[str, list[int], np.ndarray]]:
     wanted = {n.strip() for n in names.split(",") if n.strip()} or None
     with open(path, newline="") as f:
         reader = csv.DictReader(f)
-        if tuple(reader.fieldnames or ()) != COLUMNS:
-            raise MjxTampError(f"{path}: columns {reader.fieldnames}, expected {list(COLUMNS)} (an exp1/success.csv)")
-        table = defaultdict(dict)
-        algos = {}
+        if tuple(reader.fieldnames or ()) != SUCCESS_COLUMNS:
+            raise MjxTampError(f"{path}: columns {reader.fieldnames}, expected {list(SUCCESS_COLUMNS)} "
+                               "(an exp1/success.csv)")
+        table, algos, seen = defaultdict(dict), {}, set()
         for row in reader:
             name = row["config"]
+            seen.add(name)
             if wanted is None or name in wanted:
+                key = (int(row["epoch"]), int(row["seed"]))
+                if key in table[name]:
+                    raise MjxTampError(f"{path}: {name} has two rows for epoch {key[0]}, seed {key[1]}")
                 algos[name] = row["algo"]
-                table[name][(int(row["epoch"]), int(row["seed"]))] = float(row["success_rate"])
-    if wanted is not None and (absent := wanted - set(table)):
-        raise MjxTampError(f"{path} holds no configuration {', '.join(sorted(absent))}; it has others only")
+                table[name][key] = float(row["success_rate"])
+    if wanted is not None and (absent := wanted - seen):
+        raise MjxTampError(f"{path} holds no configuration {', '.join(sorted(absent))}; it holds "
+                           f"{', '.join(sorted(seen)) or 'none'}")
     curves = {}
     for name, cells in table.items():
         epochs = sorted({e for e, _ in cells})
@@ -86,7 +88,10 @@ def main(argv=None) -> None:
     parser.add_argument("--baseline", type=_baseline, action="append", default=[], metavar="NAME=RATE")
     parser.add_argument("--epochs", type=int, default=2000, help="the protocol's last epoch (default 2000)")
     args = parser.parse_args(argv)
-    print(replot(args.csv, args.out, dict(args.baseline), args.epochs))
+    try:
+        print(replot(args.csv, args.out, dict(args.baseline), args.epochs))
+    except (MjxTampError, OSError) as err:
+        parser.exit(2, f"{parser.prog}: error: {err}\n")
 
 
 if __name__ == "__main__":

@@ -8,11 +8,12 @@ import numpy as np
 import pytest
 
 from experiments import replot as replot_module
-from experiments.replot import COLUMNS, read_success, replot
+from experiments.exp1 import SUCCESS_COLUMNS
+from experiments.replot import read_success, replot
 from mjx_tamp.errors import MjxTampError
 
 
-def _write(path, rows, columns=COLUMNS):
+def _write(path, rows, columns=SUCCESS_COLUMNS):
     with open(path, "w", newline="") as f:
         w = csv.writer(f)
         w.writerow(columns)
@@ -59,9 +60,10 @@ def test_png_is_written(files, tmp_path):
 
 @pytest.mark.parametrize("case, message", [
     ("duplicate", "IL100 is in"),
-    ("absent", "holds no configuration IL10k"),
+    ("absent", "holds no configuration IL10k; it holds IL100, ORL100"),
     ("columns", "expected"),
     ("holes", "lacks some seed"),
+    ("twice", "IL100 has two rows for epoch 50, seed 0"),
 ])
 def test_bad_input_is_named(files, tmp_path, case, message):
     specs = {
@@ -69,6 +71,7 @@ def test_bad_input_is_named(files, tmp_path, case, message):
         "absent": [files[0] + ":IL10k"],
         "columns": [_write(tmp_path / "c.csv", [("IL100", 50, 0.5)], ("config", "epoch", "success_rate"))],
         "holes": [_write(tmp_path / "h.csv", _rows("IL100", "bc-rnn", 100, [50, 100], 2, lambda e, s: 0.5)[:-1])],
+        "twice": [_write(tmp_path / "t.csv", _rows("IL100", "bc-rnn", 100, [50], 2, lambda e, s: 0.5) * 2)],
     }[case]
     with pytest.raises(MjxTampError, match=message):
         replot(specs, tmp_path / "f.png", {}, epochs=100)
@@ -80,3 +83,6 @@ def test_command_line_takes_baselines(files, tmp_path, capsys):
     with pytest.raises(SystemExit):
         replot_module.main([files[0], "--out", str(tmp_path / "g.png"), "--baseline", "0.95"])
     assert "NAME=RATE" in capsys.readouterr().err
+    with pytest.raises(SystemExit):
+        replot_module.main([*files, "--out", str(tmp_path / "h.png")])
+    assert "IL100 is in" in capsys.readouterr().err
