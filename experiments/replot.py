@@ -21,6 +21,7 @@ from experiments.exp1 import SUCCESS_COLUMNS, plot_success
 from experiments.stats import median_ci_rows
 from mjx_tamp.errors import MjxTampError
 
+
 def read_success(spec: str) -> dict[str, tuple[str, list[int], np.ndarray]]:
     """`FILE[:NAMES]` → config → (algo, epochs, rates [C, S]), every checkpoint with every seed."""
     path, _, names = spec.partition(":")
