@@ -88,9 +88,6 @@ def noise(policy: Policy, params, instances: EvalInstances, key, horizon: int, c
 
 
 def main(argv=None) -> None:
-    from mjx_tamp.xla import configure_cpu
-
-    configure_cpu()
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--instances", required=True, help="instance file (.npz) from `mjx-tamp instances`")
     parser.add_argument("--run", help="the --out folder of `mjx-tamp train` (adds its checkpoint at --epoch)")

@@ -26,7 +26,6 @@ from experiments.device_memory import peak_memory_gib
 from models import SceneConfig, build_scene
 from mjx_tamp.env.mjx_env import MjxPushEnv
 from mjx_tamp.env.reference import push_actions, reference_instance
-from mjx_tamp.xla import configure_cpu
 
 SCENE = SceneConfig(n_objects=1, init_xy_m=((-0.3, 0.05),), random_yaw=False)
 
@@ -120,8 +119,6 @@ def main(argv=None) -> None:
     batches, n_ctrl = ([2], 2) if args.tiny else (args.batches, args.control_steps)
     if any(n is not None and n < 1 for n in args.solver_iterations):
         parser.error(f"--solver-iterations takes counts >= 1, got {args.solver_iterations}")
-    configure_cpu()  # before any computation (mjx_tamp.xla)
-
     base_scene = build_scene(SCENE)
     base_instance = reference_instance(base_scene)
     used = solver_iterations_used(base_scene, base_instance,

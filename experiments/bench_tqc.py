@@ -29,7 +29,6 @@ from learners.checkpoint import Checkpoints
 from mjx_tamp.evaluate.instances import reference_instances
 from mjx_tamp.online.config import OnlineConfig, with_overrides
 from mjx_tamp.online.train import push_programs
-from mjx_tamp.xla import configure_cpu
 
 RUN_INTERACTIONS = 1_000_000  # per seed
 TINY = {"envs": "2", "horizon": "5", "updates_per_step": "2", "tqc.hidden": "[32]", "tqc.batch_size": "16",
@@ -102,7 +101,6 @@ def main(argv=None) -> None:
     parser.add_argument("--out", help="write the records as JSON here")
     args = parser.parse_args(argv)
     if args.tiny:
-        configure_cpu()  # before any computation (mjx_tamp.xla)
         args.seeds, args.rounds = [1], 1
     overrides = {**(TINY if args.tiny else {}), **dict(kv.split("=", 1) for kv in args.set)}
     work = Path(tempfile.mkdtemp(prefix="bench_tqc_"))

@@ -1,16 +1,12 @@
 """Suite-wide settings and fixtures.
 
 MJX inside scan/vmap on XLA:CPU (jax 0.10) runs about 1000x slower and compiles about 3x slower with
-XLA's CPU fusion emitters; turn them off before JAX creates its CPU backend.
+XLA's CPU fusion emitters; importing mjx_tamp turns them off before JAX creates its CPU backend.
 """
 
-from mjx_tamp.xla import configure_cpu
+import mjx_tamp  # noqa: F401  (first: sets XLA_FLAGS, inherited by the tests' subprocesses, and the GL backend)
 
-configure_cpu()  # before JAX starts; subprocesses of tests inherit XLA_FLAGS
-
-import pytest  # noqa: E402  (after the flag: JAX must not start first)
-
-import mjx_tamp  # noqa: E402,F401  (selects MuJoCo's headless GL backend before anything imports mujoco)
+import pytest
 
 
 @pytest.fixture(scope="session")

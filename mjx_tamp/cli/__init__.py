@@ -26,9 +26,6 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: list[str] | None = None) -> int:
-    from mjx_tamp.xla import configure_cpu
-
-    configure_cpu()  # before any JAX computation
     args = build_parser().parse_args(argv)
     from learners.errors import LearnerError
 
