@@ -111,18 +111,28 @@ def _config(args, algo: str, data: str, seeds: int):
     return with_overrides(config, overrides)
 
 
+def _compiled_epoch(config, dataset: Dataset):
+    """(programs, compiled epoch, runners, data) for `config`, placed as `Programs` documents: runners
+    sharded and data replicated, so that the epoch's outputs feed it again. Timing the compiled
+    executable keeps any compile out of the timed epochs (jit would compile again on the second
+    call if its inputs were placed otherwise than its outputs)."""
+    progs = programs(config, dataset.action_dim)
+    runners = progs.parallel.shard(progs.init_runners(seed_keys(config), spec_of(dataset)))
+    data = progs.parallel.replicate(dataset.data)
+    return progs, progs.epoch.lower(runners, data).compile(), runners, data
+
+
 def _throughput(args, algo: str, path: str, dataset: Dataset, seeds: int, epochs: int) -> dict:
     """Aggregate gradient steps/s of `seeds` seeds on `dataset` (loaded from `path`)."""
     config = _config(args, algo, path, seeds)
-    progs = programs(config, dataset.action_dim)
-    runners = progs.init_runners(seed_keys(config), spec_of(dataset))
     tic = time.perf_counter()
-    runners, metrics = progs.epoch(runners, dataset.data)
+    progs, epoch, runners, data = _compiled_epoch(config, dataset)
+    runners, metrics = epoch(runners, data)
     jax.block_until_ready(metrics)
     first = time.perf_counter() - tic
     tic = time.perf_counter()
     for _ in range(epochs):
-        runners, metrics = progs.epoch(runners, dataset.data)
+        runners, metrics = epoch(runners, data)
     jax.block_until_ready(metrics)
     elapsed = time.perf_counter() - tic
     steps = seeds * config.steps_per_epoch * epochs
@@ -135,11 +145,11 @@ def _throughput(args, algo: str, path: str, dataset: Dataset, seeds: int, epochs
            "policy_params_per_seed": int(params),
            "final_train_loss": float(np.mean(metrics["train/loss"]))}
     if args.profile or args.moved_bytes:
-        hlo = progs.epoch.lower(runners, dataset.data).compile().as_text()
+        hlo = epoch.as_text()
         if args.moved_bytes:
             row["moved_gb"] = {op: round(n / 1e9, 2) for op, n in moved_bytes(hlo).items()}
         if args.profile:  # one more epoch under the profiler: where its time goes
-            row["profile"] = op_times(lambda: jax.block_until_ready(progs.epoch(runners, dataset.data)), hlo_text=hlo)
+            row["profile"] = op_times(lambda: jax.block_until_ready(epoch(runners, data)), hlo_text=hlo)
     print(f"{algo} × {seeds} seeds: {rate:.0f} steps/s", file=sys.stderr)
     return row
 
@@ -157,11 +167,9 @@ def _memory(args, algo: str, data: str, seeds: int) -> dict:
 def _memory_probe(args) -> dict:
     config = _config(args, args.memory_probe, args.probe_data, args.probe_seeds)
     dataset = load_dataset(config.data, config.algo.needs_next_obs)
-    progs = programs(config, dataset.action_dim)
-    runners = progs.init_runners(seed_keys(config), spec_of(dataset))
-    epoch = progs.epoch.lower(runners, dataset.data).compile()
+    _, epoch, runners, data = _compiled_epoch(config, dataset)
     for _ in range(2):
-        runners, metrics = epoch(runners, dataset.data)
+        runners, metrics = epoch(runners, data)
     jax.block_until_ready(metrics)
     gib = lambda n: round(n / 2**30, 3)
     peak_gib = peak_memory_gib()
