@@ -112,13 +112,10 @@ def _config(args, algo: str, data: str, seeds: int):
 
 
 def _compiled_epoch(config, dataset: Dataset):
-    """(programs, compiled epoch, runners, data) for `config`, placed as `Programs` documents: runners
-    sharded and data replicated, so that the epoch's outputs feed it again. Timing the compiled
-    executable keeps any compile out of the timed epochs (jit would compile again on the second
-    call if its inputs were placed otherwise than its outputs)."""
+    """(programs, compiled epoch, runners, data) for `config`, runners and data placed by
+    `Programs.start`. Timing the compiled executable keeps any compile out of the timed epochs."""
     progs = programs(config, dataset.action_dim)
-    runners = progs.parallel.shard(progs.init_runners(seed_keys(config), spec_of(dataset)))
-    data = progs.parallel.replicate(dataset.data)
+    runners, data = progs.start(seed_keys(config), spec_of(dataset), dataset.data)
     return progs, progs.epoch.lower(runners, data).compile(), runners, data
 
 

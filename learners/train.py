@@ -98,8 +98,9 @@ class Programs:
 
     - init(key, spec) -> Runner                     one seed (compiled once for any number of seeds)
     - epoch(runners, data) -> (runners, metrics)    all seeds, vmapped and split over the devices of
-      `parallel`; donates `runners`. Pass `parallel.shard(init_runners(...))` and
-      `parallel.replicate(data)` to keep both in place between epochs (padding seeds repeat the last).
+      `parallel`; donates `runners`. Pass it runners and data placed as `start` places them: as it
+      returns them, so both stay in place between epochs and it compiles once (padding seeds repeat
+      the last). Runners placed otherwise make `jit` compile it again on the second call.
     """
 
     learner: Learner
@@ -110,6 +111,10 @@ class Programs:
     def init_runners(self, keys: jnp.ndarray, spec: Spec) -> Runner:
         """Runners of all seeds stacked on a leading axis."""
         return jax.tree.map(lambda *xs: jnp.stack(xs), *[self.init(k, spec) for k in keys])
+
+    def start(self, keys: jnp.ndarray, spec: Spec, data: Data) -> tuple[Runner, Data]:
+        """Runners of all seeds split over the devices, and `data` on every device: what `epoch` takes."""
+        return self.parallel.shard(self.init_runners(keys, spec)), self.parallel.replicate(data)
 
 
 def programs(config: TrainConfig, action_dim: int, parallel: DataParallel | None = None) -> Programs:

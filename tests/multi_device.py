@@ -67,8 +67,8 @@ def train(out: Path, data: str) -> dict:
     dataset = load_dataset(config.data, config.algo.needs_next_obs)
     parallel = data_parallel(4)
     progs = programs(config, dataset.action_dim, parallel)
-    runners = parallel.shard(progs.init_runners(seed_keys(config), spec_of(dataset)))
-    hlo = progs.epoch.lower(runners, parallel.replicate(dataset.data)).compile().as_text()
+    runners, data = progs.start(seed_keys(config), spec_of(dataset), dataset.data)
+    hlo = progs.epoch.lower(runners, data).compile().as_text()
     return {"one_devices": one.devices, "many_devices": many.devices, "resumed_from": many.resumed_from,
             "checkpoints": [Path(c).name for c in many.checkpoints],
             "rows_per_device": sorted({s.data.shape[0] for s in jax.tree.leaves(runners)[0].addressable_shards}),

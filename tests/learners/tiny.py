@@ -30,9 +30,7 @@ def tiny_overrides(algo: str) -> list[str]:
 def train_epochs(config, dataset, epochs: int, keys=None):
     """Runners after `epochs` epochs of the host-loop programs, and per-epoch metrics (epochs, S)."""
     progs = programs(config, dataset.action_dim)
-    runners = progs.init_runners(seed_keys(config) if keys is None else keys, spec_of(dataset))
-    # placed as the epoch returns them, so that it compiles once
-    runners, data = progs.parallel.shard(runners), progs.parallel.replicate(dataset.data)
+    runners, data = progs.start(seed_keys(config) if keys is None else keys, spec_of(dataset), dataset.data)
     history = []
     for _ in range(epochs):
         runners, metrics = progs.epoch(runners, data)
