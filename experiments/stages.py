@@ -248,25 +248,28 @@ class Workspace:
             return Evaluation(str(f["policy"]), list(epochs), **{k: f[k][idx] for k in RESULT_FIELDS})
 
     def follow(self, names: Collection[str], group: int, poll_s: float = 10.0, wait=time.sleep) -> dict:
-        """Evaluate on the 1-object instances the checkpoints of the offline configurations `names` while
-        other processes train them in this folder, `group` checkpoints per program call, until each run's
-        last checkpoint is evaluated; `wait(poll_s)` between looks. Returns name → its evaluation."""
+        """Evaluate on the 1-object instances the checkpoints of the configurations `names` (offline ones
+        or TQC) while other processes train them in this folder, `group` checkpoints per program call,
+        until each run's last checkpoint is evaluated; `wait(poll_s)` between looks. Returns name → its
+        evaluation."""
         from mjx_tamp.evaluate.run import checkpoint_epochs
 
-        offline = offline_configs(self.scale)
-        if unknown := set(names) - set(offline):
-            raise MjxTampError(f"cannot follow {', '.join(sorted(unknown))}: --follow takes offline configurations "
-                               f"of scale {self.scale.name!r}: {', '.join(offline)}")
+        s = self.scale
+        followable = {name: (self._run_dir(*config), s.epochs) for name, config in offline_configs(s).items()}
+        followable[TQC] = (self._tqc_dir, s.tqc_episodes)
+        if unknown := set(names) - set(followable):
+            raise MjxTampError(f"cannot follow {', '.join(sorted(unknown))}: --follow takes configurations of "
+                               f"scale {s.name!r}: {', '.join(followable)}")
         if group < 1:
             raise MjxTampError(f"checkpoints per evaluation call must be at least 1, got {group}")
         instances = self.instances(1)
-        run_dirs = {name: self._run_dir(*offline[name]) for name in names}
-        pending = dict(run_dirs)
+        runs = {name: followable[name] for name in names}
+        pending = dict(runs)
         while pending:
             evaluated = False
-            for name, run_dir in list(pending.items()):
+            for name, (run_dir, last) in list(pending.items()):
                 saved = checkpoint_epochs(run_dir) if (run_dir / "checkpoints").is_dir() else []
-                finished = self.scale.epochs in saved  # from the same listing: one look per run and round
+                finished = last in saved  # from the same listing: one look per run and round
                 stored = self._cached(_eval_name(run_dir, instances))
                 missing = [e for e in saved if stored is None or e not in stored.epochs]
                 if finished and not missing:
@@ -276,7 +279,7 @@ class Workspace:
                     evaluated = True
             if pending and not evaluated:
                 wait(poll_s)
-        return {name: self._cached(_eval_name(run_dir, instances)) for name, run_dir in run_dirs.items()}
+        return {name: self._cached(_eval_name(run_dir, instances)) for name, (run_dir, _) in runs.items()}
 
     def _store_part(self, name: str, part) -> None:
         """Store `part` merged with what eval/<name> holds already (under a lock: a follower and the

@@ -7,9 +7,9 @@ an interrupted sweep continues where it stopped. Writes per-experiment CSV/PNG/J
 every other one enters the results as far as DIR holds it (its finished run, or its evaluations in
 DIR/eval/, which may come from another machine without the checkpoints); `--runs none` only assembles.
 
-`--follow` overlaps evaluation with training on one machine: while one call trains (`--runs ORL1k`),
-another (`--follow ORL1k`) evaluates each new group of checkpoints on the 1-object instances, then
-assembles; the training call finds them evaluated. Stopped, either call resumes.
+`--follow` overlaps evaluation with training on one machine: while one call trains (`--runs ORL1k` or
+`--runs TQC`), another (`--follow ORL1k` or `--follow TQC`) evaluates each new group of checkpoints on
+the 1-object instances, then assembles; the training call finds them evaluated. Stopped, either call resumes.
 """
 
 from __future__ import annotations
@@ -33,7 +33,7 @@ def register(subparsers) -> None:
                    help="the configurations this call may train, comma-separated (IL100, ORL1k, ..., TQC), or none; "
                         "default: all")
     p.add_argument("--follow", metavar="NAMES",
-                   help="evaluate these offline configurations' checkpoints (IL1k, ORL1k, ...) as other calls train "
+                   help="evaluate these configurations' checkpoints (IL1k, ORL1k, ..., TQC) as other calls train "
                         "them in DIR, then assemble; trains nothing")
     p.add_argument("--follow-group", type=int, default=8, metavar="G",
                    help="checkpoints per evaluation call while following (default 8)")

@@ -120,16 +120,18 @@ def test_a_killed_evaluation_keeps_its_finished_calls_and_resumes_with_the_rest(
     np.testing.assert_array_equal(resumed.final_distance_m[0], kept.final_distance_m[0])  # kept through the merge
 
 
-def test_a_follower_evaluates_each_checkpoint_as_training_writes_it(smoke, tmp_path, monkeypatch):
+@pytest.mark.parametrize("config", ["ORL", "TQC"])
+def test_a_follower_evaluates_each_checkpoint_as_training_writes_it(smoke, tmp_path, monkeypatch, config):
     import experiments.stages as stages
     import mjx_tamp.evaluate.run as run
 
     out, s = smoke
     copy = tmp_path / "training"
     shutil.copytree(out, copy)
-    name = f"bcq_{s.demo_sizes[0]}"
-    (copy / "eval" / f"{name}__eval_1obj.npz").unlink()
-    checkpoints, unwritten = copy / "runs" / name / "checkpoints", tmp_path / "unwritten"
+    n = s.demo_sizes[0]
+    name, run_name, seeds = {"ORL": (f"ORL{n}", f"bcq_{n}", s.seeds), "TQC": ("TQC", "tqc", s.tqc_seeds)}[config]
+    (copy / "eval" / f"{run_name}__eval_1obj.npz").unlink()
+    checkpoints, unwritten = copy / "runs" / run_name / "checkpoints", tmp_path / "unwritten"
     epochs = sorted(int(p.name) for p in checkpoints.iterdir() if p.name.isdigit())
     unwritten.mkdir()
     for e in epochs:  # training has not started
@@ -147,18 +149,17 @@ def test_a_follower_evaluates_each_checkpoint_as_training_writes_it(smoke, tmp_p
 
     monkeypatch.setattr(run, "evaluate_run", recorded)
     ws = stages.Workspace(copy, s, progress=False, runs=[])
-    followed = ws.follow([f"ORL{s.demo_sizes[0]}"], group=1, wait=train_until_next_checkpoint)
-    assert asked == [[e] for e in epochs]  # each checkpoint once, as soon as it was written
-    evaluation = followed[f"ORL{s.demo_sizes[0]}"]
-    assert evaluation.epochs == epochs and evaluation.success.shape == (len(epochs), s.seeds, s.instances)
-    assert ws.evaluation(copy / "runs" / name, copy / "instances" / "eval_1obj.npz").epochs == epochs
+    evaluation = ws.follow([name], group=1, wait=train_until_next_checkpoint)[name]
+    assert len(epochs) >= 2 and asked == [[e] for e in epochs]  # each checkpoint once, as soon as it was written
+    assert evaluation.epochs == epochs and evaluation.success.shape == (len(epochs), seeds, s.instances)
+    assert ws.evaluation(copy / "runs" / run_name, copy / "instances" / "eval_1obj.npz").epochs == epochs
     assert len(asked) == len(epochs)  # the training call finds them evaluated
 
 
 def test_following_refuses_what_it_cannot_follow(smoke, capsys):
     out, _ = smoke
-    assert main(["experiment", "exp1", "--scale", "smoke", "--follow", "TQC", "--out", str(out)]) == 2
-    assert "cannot follow TQC" in capsys.readouterr().err
+    assert main(["experiment", "exp1", "--scale", "smoke", "--follow", "SAC", "--out", str(out)]) == 2
+    assert "cannot follow SAC" in capsys.readouterr().err
     assert main(["experiment", "exp1", "--scale", "smoke", "--follow", "IL6", "--runs", "IL6", "--out", str(out)]) == 2
     assert "leave out --runs" in capsys.readouterr().err
 
